@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(rwmi VERSION 0.1.0 LANGUAGES C CXX)  # C is required by Debian's VTK (VTK::mpi)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RWMI_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(RWMI_BUILD_TESTS "Build unit, validation and regression tests" ON)
+option(RWMI_BUILD_BENCHMARKS "Build benchmarks" ON)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel IOXML IOGeometry IOPLY FiltersCore
+  FiltersGeneral FiltersGeometry FiltersSources ImagingCore IOImage RenderingCore
+  RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle ChartsCore
+  ViewsContext2D RenderingContextOpenGL2 IOOggTheora)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Warnings and optimisation shared by every rwmi target.
+add_library(rwmi_options INTERFACE)
+target_compile_options(rwmi_options INTERFACE -Wall -Wextra -Wpedantic -Wno-unknown-pragmas
+  $<$<CONFIG:Release>:-O3 -fno-math-errno>)
+if(RWMI_NATIVE)
+  target_compile_options(rwmi_options INTERFACE -march=native)
+endif()
+target_include_directories(rwmi_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+# rwmi_add_module(NAME SOURCES... [DEPS ...]): one static library per solver module.
+function(rwmi_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(rwmi_${name} STATIC ${M_SOURCES})
+  target_link_libraries(rwmi_${name} PUBLIC rwmi_options ${M_DEPS})
+  add_library(rwmi::${name} ALIAS rwmi_${name})
+endfunction()
+
+add_subdirectory(solver)
+add_subdirectory(vis)
+add_subdirectory(pipelines)
+
+if(RWMI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,5 @@
+foreach(module common lbm dem rwm imaging coupling io scene vis pipelines)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,4 @@
+# Off-screen visualisation (OSMesa); see issue "Off-screen visualization".
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
+endif()
