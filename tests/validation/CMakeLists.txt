@@ -1,0 +1,5 @@
+foreach(module rwm lbm dem imaging coupling scene)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
