@@ -1,7 +1,16 @@
 # The rwmi command-line program. Each subcommand lives in its own <name>_command.cpp and is
 # registered in registry_command.cpp.
 file(GLOB RWMI_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
-add_executable(rwmi main.cpp ${RWMI_COMMAND_SOURCES})
+
+# The embedded default scene: pipelines/scenes/default.json is the single source; CMake
+# re-reads it (and regenerates default_scene.cpp) whenever it changes.
+set(RWMI_DEFAULT_SCENE_FILE ${PROJECT_SOURCE_DIR}/pipelines/scenes/default.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RWMI_DEFAULT_SCENE_FILE})
+file(READ ${RWMI_DEFAULT_SCENE_FILE} RWMI_DEFAULT_SCENE_JSON)
+configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+
+add_executable(rwmi main.cpp scene_input.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+  ${RWMI_COMMAND_SOURCES})
 target_link_libraries(rwmi PRIVATE rwmi_options CLI11::CLI11)
 foreach(lib scene io rwm lbm dem imaging coupling vis)
   if(TARGET rwmi_${lib})

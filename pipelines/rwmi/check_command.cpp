@@ -1,0 +1,41 @@
+// rwmi check [SCENE] [--set key.path=value ...]: validates a scene and prints its plan (units,
+// enabled modules, lattice, solute, number of steps, output schedule, memory estimate). Writes
+// nothing.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pipelines/rwmi/commands.hpp"
+#include "pipelines/rwmi/scene_input.hpp"
+#include "solver/scene/module_plan.hpp"
+
+namespace rwmi {
+
+namespace {
+
+struct CheckArguments {
+  std::string scene;
+  std::vector<std::string> overrides;
+};
+
+int check(const CheckArguments& args) {
+  const scene::Scene scene = load_command_scene(args.scene, args.overrides);
+  const scene::ModulePlan plan = scene::make_plan(scene);
+  std::printf("scene: %s: valid\n%s", scene_origin(args.scene).c_str(),
+              scene::describe_plan(scene, plan).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_check_command(CLI::App& app, CommandStatus& status) {
+  auto args = std::make_shared<CheckArguments>();
+  CLI::App* check_app =
+      app.add_subcommand("check", "validate a scene and print its plan; writes nothing");
+  check_app->add_option("SCENE", args->scene, "scene file (JSON); omit for the default scene");
+  check_app->add_option("--set", args->overrides, "override a scene value, key.path=value");
+  check_app->callback(
+      [args, &status]() { run_reporting_errors(status, [&] { return check(*args); }); });
+}
+
+}  // namespace rwmi

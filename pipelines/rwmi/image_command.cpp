@@ -1,0 +1,72 @@
+// rwmi image MESH --points N --out shape.json: Metaball-Imaging of a closed surface mesh
+// (STL, PLY, OBJ, VTP). Prints the fit: mean and max surface distance relative to the
+// volume-equivalent diameter, and the volume error.
+#include <vtkPolyData.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "pipelines/rwmi/commands.hpp"
+#include "solver/dem/shape_file.hpp"
+#include "solver/imaging/mesh_io.hpp"
+#include "solver/imaging/metaball_imaging.hpp"
+#include "solver/imaging/metaball_surface.hpp"
+
+namespace rwmi {
+
+void register_image_command(CLI::App& app, CommandStatus& status) {
+  struct Args {
+    std::string mesh, out, write_mesh, surface;
+    int points = 40;
+    int samples = 3000;
+    long decimate = 0;
+    std::string name;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("image", "Metaball-Imaging: fit a metaball to a closed mesh");
+  cmd->add_option("mesh", args->mesh, "surface mesh (.stl, .ply, .obj, .vtp)")->required();
+  cmd->add_option("--points", args->points, "number of control points (1-400)");
+  cmd->add_option("--samples", args->samples, "surface samples used by the fit");
+  cmd->add_option("--out", args->out, "write the metaball shape file (JSON)");
+  cmd->add_option("--name", args->name, "name stored in the shape file");
+  cmd->add_option("--decimate", args->decimate, "decimate the repaired mesh to ~N triangles");
+  cmd->add_option("--write-mesh", args->write_mesh, "write the repaired input mesh (.ply/.stl/.vtp)");
+  cmd->add_option("--surface", args->surface, "write the fitted metaball surface (.vtp)");
+  cmd->callback([args, &status]() {
+    run_reporting_errors(status, [&]() {
+      const auto raw = read_surface_mesh(args->mesh);
+      MeshRepair repair;
+      const auto mesh = repair_surface_mesh(raw, &repair, 0.0, args->decimate);
+      std::printf("mesh %s: %lld triangles; %ld open edges%s\n", args->mesh.c_str(),
+                  static_cast<long long>(mesh->GetNumberOfPolys()), repair.boundary_edges_before,
+                  repair.holes_filled ? " closed by vtkFillHolesFilter" : "");
+      if (repair.boundary_edges_after > 0)
+        std::printf("warning: %ld open edges remain; the volume is approximate\n",
+                    repair.boundary_edges_after);
+      if (!args->write_mesh.empty()) write_surface_mesh(args->write_mesh, mesh);
+      ImagingOptions opt;
+      opt.control_points = args->points;
+      opt.surface_samples = args->samples;
+      const ImagingResult r = metaball_imaging(mesh, opt);
+      std::printf("control points          %zu\n", r.shape.size());
+      std::printf("equivalent diameter     %.6g\n", r.equivalent_diameter);
+      std::printf("mean surface distance   %.4f %% of D_eq\n", 100.0 * r.mean_distance);
+      std::printf("max surface distance    %.4f %% of D_eq\n", 100.0 * r.max_distance);
+      std::printf("volume error            %.4f %%  (mesh %.6g, metaball %.6g)\n",
+                  100.0 * r.volume_error(), r.mesh_volume, r.shape_volume);
+      if (!args->out.empty()) {
+        ShapeFile f;
+        f.name = args->name;
+        f.source = "rwmi image " + args->mesh + " --points " + std::to_string(args->points);
+        f.length_unit = "mesh";
+        f.shape = r.shape;
+        write_shape_file(args->out, f);
+      }
+      if (!args->surface.empty()) write_surface_mesh(args->surface, metaball_surface_mesh(r.shape));
+      return 0;
+    });
+  });
+}
+
+}  // namespace rwmi

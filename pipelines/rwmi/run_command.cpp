@@ -1,0 +1,71 @@
+// rwmi run [SCENE] [--set key.path=value ...] [--out DIR] [--threads N]: runs a scene (the
+// embedded default scene when SCENE is omitted) and writes its outputs.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "pipelines/rwmi/commands.hpp"
+#include "pipelines/rwmi/scene_input.hpp"
+#include "solver/common/log.hpp"
+#include "solver/scene/simulation.hpp"
+
+namespace rwmi {
+
+namespace {
+
+struct RunArguments {
+  std::string scene;
+  std::vector<std::string> overrides;
+  std::string out;
+  int threads = -1;
+  bool quiet = false;
+};
+
+// The output folder must be creatable before the run starts (exit 2 otherwise, not a crash
+// after the first steps).
+void prepare_output_dir(const std::filesystem::path& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir))
+    throw InputError("output.dir", "\"" + dir.string() + "\"",
+                     "a folder that can be created and written (" + error.message() + ")");
+}
+
+int run(const RunArguments& args) {
+  const scene::Scene scene = load_command_scene(args.scene, args.overrides);
+  scene::RunOptions options;
+  if (!args.out.empty()) options.out_dir = args.out;
+  if (args.threads >= 0) options.threads = args.threads;
+  if (args.quiet) options.log = nullptr;
+  prepare_output_dir(options.out_dir ? *options.out_dir : scene.output.dir);
+  if (!args.quiet) std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
+  scene::run_scene(scene, options);
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app, CommandStatus& status) {
+  auto args = std::make_shared<RunArguments>();
+  CLI::App* run_app =
+      app.add_subcommand("run", "run a scene (default: the embedded default scene)");
+  run_app->add_option("SCENE", args->scene, "scene file (JSON); omit for the default scene");
+  run_app
+      ->add_option("--set", args->overrides,
+                   "override a scene value, key.path=value (value as JSON, else a string); "
+                   "repeatable")
+      ->allow_extra_args(false);
+  run_app->add_option("--out", args->out, "output folder (overrides output.dir)");
+  run_app
+      ->add_option("--threads", args->threads,
+                   "OpenMP threads (overrides numerics.threads; "
+                   "0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  run_app->add_flag("--quiet,-q", args->quiet, "print nothing but errors");
+  run_app->callback(
+      [args, &status]() { run_reporting_errors(status, [&] { return run(*args); }); });
+}
+
+}  // namespace rwmi

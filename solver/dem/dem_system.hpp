@@ -1,0 +1,128 @@
+#pragma once
+// The DEM: rigid sphero-metaball bodies, walls, contacts and time stepping (paper §2.2).
+//
+// One step (velocity Verlet): kick dt/2, drift dt (positions, exact free rotation splitting),
+// wrap periodic axes, forces at the new state (broad phase -> narrow phase per pair and per
+// wall -> contact law -> body forces), kick dt/2. Contact pairs, their tangential springs and
+// the warm-start points live in a history sorted by (i, j); pair forces are computed in
+// parallel and summed serially in pair order, so results are bit-identical for any thread
+// count.
+#include <string>
+#include <vector>
+
+#include "solver/dem/broad_phase.hpp"
+#include "solver/dem/contact_geometry.hpp"
+#include "solver/dem/contact_law.hpp"
+#include "solver/dem/contact_shape.hpp"
+#include "solver/dem/forces.hpp"
+#include "solver/dem/pose.hpp"
+#include "solver/dem/rigid_body.hpp"
+#include "solver/dem/wall.hpp"
+
+namespace rwmi::dem {
+
+struct DemConfig {
+  double dt = 1e-5;      // numerics.dem_dt [s]
+  double safety = 0.2;   // numerics.dem_safety: dt must be <= safety * critical step
+  Domain domain;         // bounds (cell list) and periodic axes
+  BodyForces body_forces;
+  std::vector<Material> materials{Material{}};
+  std::vector<PlaneWall> walls;
+  ContactSolverOptions solver;
+
+  // Throws rwmi::InputError (numerics.dem_dt, numerics.dem_safety,
+  // particles.materials[i].*, domain.walls[i].normal, domain.periodic) when invalid. With
+  // bodies, also checks dt against safety * critical_time_step().
+  void validate(const RigidBodies& bodies, const std::vector<ContactShape>& shapes) const;
+};
+
+struct ContactStats {
+  std::size_t candidate_pairs = 0;  // from the broad phase
+  std::size_t contacts = 0;         // touching pairs + wall contacts
+  std::size_t wall_contacts = 0;
+  std::size_t fallbacks = 0;        // solved after the warm start failed
+  std::size_t approximate = 0;      // polish failed, Eq. 8 estimate used
+  std::size_t failed = 0;           // no estimate at all (treated as no contact)
+  std::size_t iterations = 0;       // Newton iterations, all pairs
+  double max_overlap_ratio = 0.0;   // max delta / R_s over contacts
+  double contact_energy = 0.0;      // elastic energy in normal and tangential springs [J]
+};
+
+class DemSystem {
+ public:
+  DemSystem(DemConfig config, std::vector<ContactShape> shapes);
+
+  // Adds a particle of shape `shape` and material `material` (mass and inertia from the
+  // material density); returns its index.
+  std::size_t add_particle(int shape, int material, const Vec3& position,
+                           const Quat& orientation = Quat::Identity(),
+                           const Vec3& velocity = Vec3::Zero(),
+                           const Vec3& angular_velocity_world = Vec3::Zero());
+
+  void step();                  // one DEM step of config().dt
+  void advance(int steps);      // several steps
+  void compute_forces();        // forces and torques at the current state
+
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  RigidBodies& bodies() { return bodies_; }
+  const RigidBodies& bodies() const { return bodies_; }
+  const DemConfig& config() const { return config_; }
+  DemConfig& config() { return config_; }
+  const std::vector<ContactShape>& shapes() const { return shapes_; }
+  const ContactStats& stats() const { return stats_; }
+  double critical_time_step() const;
+  // Pose of body i's shape-file frame (the frame of its Metaball and surface mesh).
+  Pose shape_frame_pose(std::size_t i) const;
+  // Kinetic + gravitational potential (relative to the origin) + contact elastic energy.
+  double total_energy() const;
+
+ private:
+  struct PairHistory {
+    std::int32_t i = -1, j = -1;
+    Vec3 spring = Vec3::Zero();
+    Vec3 a_body = Vec3::Zero(), b_body = Vec3::Zero();  // closest core points, body frames
+    double lambda = 0.0, mu = 0.0;
+    bool has_guess = false;
+  };
+  struct WallHistory {
+    Vec3 spring = Vec3::Zero();
+    Vec3 core_point_body = Vec3::Zero();
+    bool has_guess = false;
+  };
+  struct PairOutput {
+    Vec3 force = Vec3::Zero();  // on j
+    Vec3 torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+    ContactStatus status = ContactStatus::kFailed;
+    bool touching = false;
+    double overlap_ratio = 0.0, energy = 0.0;
+    int iterations = 0;
+  };
+
+  void pose_cores();
+  void pair_forces();
+  void wall_forces();
+  PairOutput solve_pair(const CandidatePair& p, PairHistory& h) const;
+
+  DemConfig config_;
+  std::vector<ContactShape> shapes_;
+  std::vector<double> shape_scale_;
+  RigidBodies bodies_;
+  double time_ = 0.0;
+  long steps_ = 0;
+  bool forces_ready_ = false;
+  ContactStats stats_;
+  // Per-step work arrays.
+  std::vector<Mat3> rotation_;
+  std::vector<std::size_t> core_offset_;
+  std::vector<Vec3> core_points_;
+  std::vector<double> reach_;
+  BroadPhase broad_phase_;
+  std::vector<CandidatePair> pairs_;
+  std::vector<PairHistory> history_, new_history_;
+  std::vector<PairOutput> outputs_;
+  std::vector<WallHistory> wall_history_;  // body-major, config_.walls.size() per body
+  std::vector<PairOutput> wall_outputs_;
+};
+
+}  // namespace rwmi::dem

@@ -1,0 +1,41 @@
+#include "solver/dem/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "solver/common/error.hpp"
+
+namespace rwmi::dem {
+
+double critical_time_step(double mass, double min_inertia, double lever, double stiffness) {
+  const double omega2 = stiffness * (2.0 / mass + 2.0 * lever * lever / min_inertia);
+  return 2.0 / std::sqrt(omega2);
+}
+
+double critical_time_step(const RigidBodies& b, const std::vector<ContactShape>& shapes,
+                          const std::vector<Material>& materials) {
+  double k = 0.0;
+  for (const Material& m : materials)
+    k = std::max(k, m.normal_stiffness * std::max(1.0, m.tangential_stiffness_ratio));
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.fixed[i]) continue;
+    const double lever = shapes[b.shape[i]].bounding_radius;
+    dt = std::min(dt, critical_time_step(b.mass[i], b.inertia[i].minCoeff(), lever, k));
+  }
+  return dt;
+}
+
+int dem_sub_steps(double fluid_dt, double dem_dt) {
+  if (!(dem_dt > 0.0) || !(fluid_dt > 0.0))
+    throw InputError("numerics.dem_dt", format_number(dem_dt), "> 0 s");
+  const double ratio = fluid_dt / dem_dt;
+  const double n = std::round(ratio);
+  if (n < 1.0 || std::abs(ratio - n) > 1e-6 * ratio)
+    throw InputError("numerics.dem_dt", format_number(dem_dt),
+                     "fluid step / an integer (fluid step " + format_number(fluid_dt) + " s)");
+  return static_cast<int>(n);
+}
+
+}  // namespace rwmi::dem

@@ -1,0 +1,31 @@
+#pragma once
+// A ParaView collection (.pvd) listing one output series with explicit `timestep` values. It
+// is rewritten (atomically) every time an entry is added, so the collection on disk always
+// lists exactly the files written so far -- also after a crash.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rwmi::io {
+
+class PvdCollection {
+ public:
+  struct Entry {
+    double time_s;
+    std::string file;  // relative to the folder of the .pvd file
+  };
+
+  explicit PvdCollection(std::filesystem::path pvd_path);
+
+  // Appends (time, file) and rewrites the .pvd file.
+  void add(double time_s, const std::string& relative_file);
+  const std::vector<Entry>& entries() const { return entries_; }
+  const std::filesystem::path& path() const { return path_; }
+  std::string xml() const;
+
+ private:
+  std::filesystem::path path_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace rwmi::io

@@ -1,0 +1,199 @@
+#include "solver/io/vtk_writers.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTypeUInt64Array.h>
+#include <vtkXMLImageDataWriter.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "solver/io/atomic_file.hpp"
+
+namespace rwmi::io {
+
+namespace fs = std::filesystem;
+
+int NodeField::component_count() const {
+  return static_cast<int>(columns.empty() ? float_columns.size() : columns.size());
+}
+
+float NodeField::value(int component, index_t node) const {
+  return columns.empty() ? float_columns[component][node]
+                         : static_cast<float>(columns[component][node]);
+}
+
+NodeField NodeField::scalar(std::string name, std::string unit, const std::vector<double>& v) {
+  return NodeField{std::move(name), std::move(unit), {v.data()}, {}};
+}
+NodeField NodeField::scalar(std::string name, std::string unit, const std::vector<float>& v) {
+  return NodeField{std::move(name), std::move(unit), {}, {v.data()}};
+}
+NodeField NodeField::vector3(std::string name, std::string unit, const std::vector<double>& x,
+                             const std::vector<double>& y, const std::vector<double>& z) {
+  return NodeField{std::move(name), std::move(unit), {x.data(), y.data(), z.data()}, {}};
+}
+NodeField NodeField::vector3(std::string name, std::string unit, const std::vector<float>& x,
+                             const std::vector<float>& y, const std::vector<float>& z) {
+  return NodeField{std::move(name), std::move(unit), {}, {x.data(), y.data(), z.data()}};
+}
+
+namespace {
+
+void add_string(vtkFieldData* field_data, const std::string& name, const std::string& value) {
+  vtkNew<vtkStringArray> array;
+  array->SetName(name.c_str());
+  array->InsertNextValue(value);
+  field_data->AddArray(array);
+}
+
+// TimeValue [s] plus the units of the time and of the coordinates.
+void add_time_and_units(vtkFieldData* field_data, double time_s) {
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("TimeValue");
+  time->InsertNextValue(time_s);
+  field_data->AddArray(time);
+  add_string(field_data, "TimeValue_unit", "s");
+  add_string(field_data, "coordinates_unit", "m");
+}
+
+// Appended raw binary, 64-bit block headers, LZ4 (DESIGN.md).
+template <class Writer>
+void configure_writer(Writer* writer) {
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  writer->SetHeaderTypeToUInt64();
+  writer->SetCompressorTypeToLZ4();
+}
+
+template <class Writer>
+void write_with(Writer* writer, const fs::path& path) {
+  write_atomically(path, [&](const fs::path& temporary) {
+    writer->SetFileName(temporary.c_str());
+    if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + path.string());
+  });
+}
+
+vtkNew<vtkFloatArray> make_node_array(const NodeField& field, index_t nodes) {
+  const int components = field.component_count();
+  if (components != 1 && components != 3)
+    throw std::invalid_argument("node field '" + field.name + "' has " +
+                                std::to_string(components) + " components (1 or 3 supported)");
+  vtkNew<vtkFloatArray> array;
+  array->SetName(field.name.c_str());
+  array->SetNumberOfComponents(components);
+  array->SetNumberOfTuples(nodes);
+  float* out = array->GetPointer(0);
+  for (index_t n = 0; n < nodes; ++n)
+    for (int c = 0; c < components; ++c) out[n * components + c] = field.value(c, n);
+  return array;
+}
+
+}  // namespace
+
+void write_vti(const fs::path& path, const GridGeometry& grid, const std::vector<NodeField>& fields,
+               double time_s) {
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(static_cast<int>(grid.cells[0]), static_cast<int>(grid.cells[1]),
+                       static_cast<int>(grid.cells[2]));
+  image->SetSpacing(grid.dx, grid.dx, grid.dx);
+  image->SetOrigin(grid.lo.x() + 0.5 * grid.dx, grid.lo.y() + 0.5 * grid.dx,
+                   grid.lo.z() + 0.5 * grid.dx);
+  const index_t nodes = grid.node_count();
+  bool have_vectors = false, have_scalars = false;
+  for (const NodeField& field : fields) {
+    auto array = make_node_array(field, nodes);
+    image->GetPointData()->AddArray(array);
+    if (field.component_count() == 3 && !have_vectors) {
+      image->GetPointData()->SetActiveVectors(field.name.c_str());
+      have_vectors = true;
+    } else if (field.component_count() == 1 && !have_scalars) {
+      image->GetPointData()->SetActiveScalars(field.name.c_str());
+      have_scalars = true;
+    }
+    add_string(image->GetFieldData(), field.name + "_unit", field.unit);
+  }
+  add_time_and_units(image->GetFieldData(), time_s);
+  vtkNew<vtkXMLImageDataWriter> writer;
+  configure_writer(writer.Get());
+  writer->SetInputData(image);
+  write_with(writer.Get(), path);
+}
+
+void write_particle_cloud_vtp(const fs::path& path, const ParticleCloudView& cloud,
+                              const std::vector<index_t>* indices, double time_s) {
+  const index_t count = indices ? static_cast<index_t>(indices->size()) : cloud.count;
+  auto source = [&](index_t k) { return indices ? (*indices)[k] : k; };
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(count);
+  vtkNew<vtkTypeUInt64Array> ids;
+  ids->SetName("particle_id");
+  ids->SetNumberOfTuples(count);
+  auto* xyz = static_cast<float*>(points->GetVoidPointer(0));
+  for (index_t k = 0; k < count; ++k) {
+    const index_t p = source(k);
+    xyz[3 * k] = static_cast<float>(cloud.x[p]);
+    xyz[3 * k + 1] = static_cast<float>(cloud.y[p]);
+    xyz[3 * k + 2] = static_cast<float>(cloud.z[p]);
+    ids->SetValue(k, cloud.id ? cloud.id[p] : static_cast<std::uint64_t>(p));
+  }
+  // One vertex cell per point: connectivity 0..count-1, offsets 1..count.
+  vtkNew<vtkCellArray> vertices;
+  {
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfTuples(count + 1);
+    connectivity->SetNumberOfTuples(count);
+    for (index_t k = 0; k <= count; ++k) offsets->SetValue(k, k);
+    for (index_t k = 0; k < count; ++k) connectivity->SetValue(k, k);
+    vertices->SetData(offsets, connectivity);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(vertices);
+  poly->GetPointData()->AddArray(ids);
+  add_string(poly->GetFieldData(), "particle_id_unit", "1");
+  add_time_and_units(poly->GetFieldData(), time_s);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  configure_writer(writer.Get());
+  writer->SetInputData(poly);
+  write_with(writer.Get(), path);
+}
+
+std::uint64_t subsample_hash(std::uint64_t id) {
+  std::uint64_t z = id + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::vector<index_t> select_subsample(const std::uint64_t* ids, index_t count, index_t k) {
+  std::vector<index_t> chosen;
+  if (k >= count) {
+    chosen.resize(count);
+    for (index_t i = 0; i < count; ++i) chosen[i] = i;
+    return chosen;
+  }
+  if (k <= 0) return chosen;
+  std::vector<std::uint64_t> hashes(count);
+  for (index_t i = 0; i < count; ++i) hashes[i] = subsample_hash(ids[i]);
+  std::vector<std::uint64_t> ranked = hashes;
+  std::nth_element(ranked.begin(), ranked.begin() + (k - 1), ranked.end());
+  const std::uint64_t threshold = ranked[k - 1];  // the hash is bijective: ids distinct -> no ties
+  chosen.reserve(k);
+  for (index_t i = 0; i < count && static_cast<index_t>(chosen.size()) < k; ++i)
+    if (hashes[i] <= threshold) chosen.push_back(i);
+  return chosen;
+}
+
+}  // namespace rwmi::io

@@ -1,0 +1,536 @@
+#pragma once
+// Member definitions of LatticeSolver<T>; included by lattice_solver_{float,double}.cpp, one
+// precision per translation unit (the kernels are many template instantiations).
+#include "solver/lbm/lattice_solver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "solver/common/error.hpp"
+
+namespace rwmi::lbm {
+namespace detail {
+
+inline int wrap(int i, int n) {
+  return i < 0 ? i + n : (i >= n ? i - n : i);
+}
+
+// Link-rule priority where a link crosses two faces at an edge or corner: the stationary wall
+// wins, then the moving wall, the inlet, the outlet.
+inline int priority(BoundaryKind k) {
+  switch (k) {
+    case BoundaryKind::kNoSlip:
+      return 4;
+    case BoundaryKind::kMovingWall:
+      return 3;
+    case BoundaryKind::kVelocityInlet:
+      return 2;
+    case BoundaryKind::kPressureOutlet:
+      return 1;
+    default:
+      return 0;
+  }
+}
+
+constexpr int kSolidGroup = 6;
+constexpr int kFirstParticleGroup = 7;
+constexpr index_t kLinkBlock = 4096;
+
+}  // namespace detail
+using namespace detail;
+
+template <class T>
+LatticeSolver<T>::LatticeSolver(const LbmConfig& config) : LbmSolver(config), n_(config.cells) {
+  params_ = make_collision_params<T>(config);
+  a_.assign(static_cast<std::size_t>(kQ * nodes_), T(0));
+  if (config.streaming == Streaming::kReference) b_.assign(a_.size(), T(0));
+  const Vec3 u0 = Vec3(config.units.velocity_to_lattice(config.initial_velocity.x()),
+                       config.units.velocity_to_lattice(config.initial_velocity.y()),
+                       config.units.velocity_to_lattice(config.initial_velocity.z()));
+  for (int i = 0; i < kQ; ++i) {
+    const T h = equilibrium_shifted<T>(i, 1.0, u0.x(), u0.y(), u0.z());
+    std::fill(a_.begin() + i * nodes_, a_.begin() + (i + 1) * nodes_, h);
+  }
+  rebuild_links();
+}
+
+template <class T>
+index_t LatticeSolver<T>::neighbour(index_t n, int dx, int dy, int dz) const {
+  const index_t nx = n_[0], ny = n_[1];
+  const int i = static_cast<int>(n % nx), j = static_cast<int>((n / nx) % ny),
+            k = static_cast<int>(n / (nx * ny));
+  return wrap(i + dx, n_[0]) + nx * (wrap(j + dy, n_[1]) + ny * wrap(k + dz, n_[2]));
+}
+
+template <class T>
+bool LatticeSolver<T>::crosses_wall(index_t n, int dir) const {
+  const index_t nx = n_[0], ny = n_[1];
+  const int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
+                    static_cast<int>(n / (nx * ny))};
+  for (int a = 0; a < 3; ++a) {
+    const int t = c[a] + kE[dir][a];
+    if (!config_.periodic(a) && (t < 0 || t >= n_[a])) return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------- population access
+
+template <class T>
+double LatticeSolver<T>::population(int i, index_t n) const {
+  const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
+  const index_t at =
+      swapped ? kOpp[i] * nodes_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * nodes_ + n;
+  return static_cast<double>(a_[at]) + kW[i];
+}
+
+template <class T>
+void LatticeSolver<T>::set_population(int i, index_t n, double f) {
+  const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
+  const index_t at =
+      swapped ? kOpp[i] * nodes_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * nodes_ + n;
+  a_[at] = static_cast<T>(f - kW[i]);
+}
+
+template <class T>
+void LatticeSolver<T>::compute_moments(std::vector<double>& rho,
+                                       std::array<std::vector<double>, 3>& u) const {
+  rho.resize(nodes_);
+  for (auto& c : u) c.resize(nodes_);
+  for_each_cell(nodes_, [&](index_t n) {
+    if (solid_[n]) {
+      rho[n] = 1.0;
+      u[0][n] = u[1][n] = u[2][n] = 0.0;
+      return;
+    }
+    double r = 0, j[3] = {0, 0, 0};
+    for (int i = 0; i < kQ; ++i) {
+      const double f = population(i, n);
+      r += f;
+      for (int a = 0; a < 3; ++a) j[a] += kE[i][a] * f;
+    }
+    rho[n] = r;
+    for (int a = 0; a < 3; ++a) u[a][n] = (j[a] + 0.5 * force_lb_[a]) / r;
+  });
+}
+
+// Post-collision population f_j^*(y) (shifted) and the slot of the incoming f_i(x), right after
+// the kernel of the given view has run.
+template <class T>
+T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
+  switch (v) {
+    case View::kAaEven:
+      return a_[kOpp[j] * nodes_ + y];
+    case View::kAaOdd:
+      return a_[j * nodes_ + neighbour(y, kE[j][0], kE[j][1], kE[j][2])];
+    default:
+      return b_[j * nodes_ + y];
+  }
+}
+
+template <class T>
+T* LatticeSolver<T>::incoming(View v, int i, index_t x) {
+  if (v == View::kAaEven)
+    return &a_[kOpp[i] * nodes_ + neighbour(x, -kE[i][0], -kE[i][1], -kE[i][2])];
+  return &a_[i * nodes_ + x];
+}
+
+// ---------------------------------------------------------------- links
+
+template <class T>
+void LatticeSolver<T>::rebuild_links() {
+  if (solid_.size() != static_cast<std::size_t>(nodes_)) solid_.assign(nodes_, 0);
+  fixed_links_.clear();
+  const auto& u = config_.units;
+  for (index_t n = 0; n < nodes_; ++n) {
+    if (solid_[n]) continue;
+    const int c[3] = {static_cast<int>(n % n_[0]), static_cast<int>((n / n_[0]) % n_[1]),
+                      static_cast<int>(n / (static_cast<index_t>(n_[0]) * n_[1]))};
+    for (int d = 1; d < kQ; ++d) {
+      int face = -1;
+      for (int a = 0; a < 3; ++a) {
+        const int t = c[a] + kE[d][a];
+        if (config_.periodic(a) || (t >= 0 && t < n_[a])) continue;
+        const int f = 2 * a + (t < 0 ? 0 : 1);
+        if (face < 0 || priority(config_.faces[f].kind) > priority(config_.faces[face].kind))
+          face = f;
+      }
+      const index_t partner = neighbour(n, kE[d][0], kE[d][1], kE[d][2]);
+      if (face < 0 && !solid_[partner]) continue;
+      Link l{};
+      l.node = n;
+      l.partner = partner;
+      const index_t back = neighbour(n, -kE[d][0], -kE[d][1], -kE[d][2]);
+      l.back = (crosses_wall(n, kOpp[d]) || solid_[back]) ? -1 : back;
+      l.q = T(0.5);
+      l.dir = static_cast<std::int8_t>(d);
+      l.rho_w = T(1);
+      l.rule = LinkRule::kBounceBack;
+      l.group = kSolidGroup;
+      if (face >= 0) {
+        const FaceBoundary& b = config_.faces[face];
+        l.group = face;
+        if (b.kind == BoundaryKind::kMovingWall || b.kind == BoundaryKind::kVelocityInlet)
+          for (int a = 0; a < 3; ++a)
+            l.uw[a] = static_cast<T>(u.velocity_to_lattice(b.velocity[a]));
+        if (b.kind == BoundaryKind::kPressureOutlet) {
+          l.rule = LinkRule::kAntiBounceBack;
+          l.rho_w = static_cast<T>(1.0 + b.pressure / u.pressure_to_si(1.0) / kCs2);
+        }
+      }
+      fixed_links_.push_back(l);
+    }
+  }
+  links_ = fixed_links_;
+  particle_groups_ = 0;
+  group_momentum_.clear();
+}
+
+template <class T>
+void LatticeSolver<T>::set_solid(const std::vector<std::uint8_t>& solid) {
+  if (solid.size() != static_cast<std::size_t>(nodes_))
+    throw InputError("fluid.solid", std::to_string(solid.size()) + " flags",
+                     std::to_string(nodes_) + " flags, one per node");
+  solid_ = solid;
+  rebuild_links();
+}
+
+template <class T>
+void LatticeSolver<T>::set_link_groups(std::vector<LinkGroup> groups) {
+  links_ = fixed_links_;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (const BoundaryLink& b : groups[g].links) {
+      if (b.node < 0 || b.node >= nodes_ || b.dir < 1 || b.dir >= kQ || !(b.q > 0 && b.q <= 1))
+        throw InputError("coupling.links",
+                         "node " + std::to_string(b.node) + " dir " + std::to_string(b.dir) +
+                             " q " + format_number(b.q),
+                         "node in [0, N), dir in 1..18, q in (0, 1]");
+      Link l{};
+      l.node = b.node;
+      l.dir = static_cast<std::int8_t>(b.dir);
+      l.partner = neighbour(b.node, kE[b.dir][0], kE[b.dir][1], kE[b.dir][2]);
+      const index_t back = neighbour(b.node, -kE[b.dir][0], -kE[b.dir][1], -kE[b.dir][2]);
+      l.back = (crosses_wall(b.node, kOpp[b.dir]) || solid_[back]) ? -1 : back;
+      l.q = static_cast<T>(b.q);
+      for (int a = 0; a < 3; ++a) l.uw[a] = static_cast<T>(b.wall_velocity[a]);
+      l.rho_w = static_cast<T>(b.wall_density);
+      l.rule = b.rule;
+      l.group = kFirstParticleGroup + static_cast<int>(g);
+      links_.push_back(l);
+    }
+  }
+  particle_groups_ = static_cast<int>(groups.size());
+  group_momentum_.assign(groups.size(), Vec3::Zero());
+}
+
+template <class T>
+void LatticeSolver<T>::apply_links(View v) {
+  const index_t count = static_cast<index_t>(links_.size());
+  link_values_.resize(count);
+  link_momentum_.resize(count);
+  const T half_force[3] = {T(0.5) * params_.force[0], T(0.5) * params_.force[1],
+                           T(0.5) * params_.force[2]};
+  // Gather: every rule reads post-collision values only, so all reads precede all writes.
+  for_each_index(count, [&](index_t l) {
+    const Link& k = links_[l];
+    const int d = k.dir, o = kOpp[d];
+    const T w = T(kW[d]);
+    const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+    const T moving = T(6) * w * eu_w;
+    const T fd = post_collision(v, d, k.node);
+    T in;
+    switch (k.rule) {
+      case LinkRule::kBounceBack:
+        in = fd - moving;
+        break;
+      case LinkRule::kInterpolated:
+        if (k.q < T(0.5) && k.back >= 0)
+          in = T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
+        else if (k.q >= T(0.5))
+          in = (fd + (T(2) * k.q - T(1)) * post_collision(v, o, k.node) - moving) / (T(2) * k.q);
+        else
+          in = fd - moving;
+        break;
+      default: {  // anti-bounce-back with the node's own density-free velocity
+        T rho = 1, j[3] = {0, 0, 0};
+        for (int i = 0; i < kQ; ++i) {
+          const T f = post_collision(v, i, k.node);
+          rho += f;
+          for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+        }
+        const T ux = (j[0] - half_force[0]) / rho, uy = (j[1] - half_force[1]) / rho,
+                uz = (j[2] - half_force[2]) / rho;
+        const T eu = T(kE[d][0]) * ux + T(kE[d][1]) * uy + T(kE[d][2]) * uz;
+        const T u2 = ux * ux + uy * uy + uz * uz;
+        in = -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
+      }
+    }
+    link_values_[l] = in;
+    const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
+    Vec3 dp;
+    for (int a = 0; a < 3; ++a)
+      dp[a] = (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
+    link_momentum_[l] = dp;
+  });
+  for_each_index(count, [&](index_t l) {
+    *incoming(v, kOpp[links_[l].dir], links_[l].node) = link_values_[l];
+  });
+  // Momentum per group, summed in link order (deterministic).
+  for (auto& m : wall_momentum_) m.setZero();
+  for (auto& m : group_momentum_) m.setZero();
+  for (index_t l = 0; l < count; ++l) {
+    const int g = links_[l].group;
+    if (g < kFirstParticleGroup)
+      wall_momentum_[g] += link_momentum_[l];
+    else
+      group_momentum_[g - kFirstParticleGroup] += link_momentum_[l];
+  }
+}
+
+// ---------------------------------------------------------------- kernels
+
+// Calls kernel(op, smagorinsky, mask) with std::integral_constant tags for the run-time
+// configuration, so that each combination is a separately compiled kernel.
+template <class T>
+template <class Kernel>
+void LatticeSolver<T>::dispatch(Kernel&& kernel) {
+  const bool smag = config_.smagorinsky > 0;
+  const bool mask = std::any_of(solid_.begin(), solid_.end(), [](std::uint8_t s) { return s; });
+  auto by_mask = [&](auto op, auto sm) {
+    if (mask)
+      kernel(op, sm, std::true_type{});
+    else
+      kernel(op, sm, std::false_type{});
+  };
+  auto by_smag = [&](auto op) {
+    if (smag)
+      by_mask(op, std::true_type{});
+    else
+      by_mask(op, std::false_type{});
+  };
+  switch (config_.collision) {
+    case Collision::kBgk:
+      by_smag(std::integral_constant<Collision, Collision::kBgk>{});
+      break;
+    case Collision::kTrt:
+      by_smag(std::integral_constant<Collision, Collision::kTrt>{});
+      break;
+    default:
+      by_smag(std::integral_constant<Collision, Collision::kRegularized>{});
+  }
+}
+
+// Shared bookkeeping of the guard: count of failing nodes and one failing cell.
+struct GuardTally {
+  std::atomic<long> bad{0};
+  std::atomic<index_t> cell{-1};
+  void report(long count, index_t first_cell) {
+    if (count == 0) return;
+    bad += count;
+    index_t expected = -1;
+    cell.compare_exchange_strong(expected, first_cell);
+  }
+};
+
+template <class T, Collision kOp, bool kSmag, bool kMask>
+[[gnu::always_inline]] inline int collide_masked(T (&h)[kQ], const CollisionParams<T>& p,
+                                                 bool solid) {
+  if constexpr (kMask) {
+    T keep[kQ];
+#pragma GCC unroll 19
+    for (int q = 0; q < kQ; ++q) keep[q] = h[q];
+    const int bad = collide_node<kOp, kSmag>(h, p);
+#pragma GCC unroll 19
+    for (int q = 0; q < kQ; ++q) h[q] = solid ? keep[q] : h[q];
+    return bad & !solid;
+  } else {
+    (void)solid;
+    return collide_node<kOp, kSmag>(h, p);
+  }
+}
+
+template <class T>
+int LatticeSolver<T>::run_aa_even() {
+  GuardTally tally;
+  const index_t rows = static_cast<index_t>(n_[1]) * n_[2], nx = n_[0], stride = nodes_;
+  T* a = a_.data();
+  const std::uint8_t* solid = solid_.data();
+  const CollisionParams<T> p = params_;
+  dispatch([&](auto op, auto sm, auto mk) {
+    constexpr Collision kOp = decltype(op)::value;
+    constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
+    for_each_chunk(
+        rows,
+        [&](index_t r0, index_t r1) {
+          long bad = 0;
+          index_t first = -1;
+          for (index_t r = r0; r < r1; ++r) {
+            T* row = a + r * nx;
+            const std::uint8_t* __restrict m = solid + r * nx;
+            int row_bad = 0;
+            index_t bad_x = 0;
+            const index_t len = nx;  // a local bound: stores cannot alias it
+#pragma GCC ivdep
+            for (index_t x = 0; x < len; ++x) {
+              T h[kQ];
+#pragma GCC unroll 19
+              for (int q = 0; q < kQ; ++q) h[q] = row[q * stride + x];
+              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+              row_bad += b;
+              bad_x += b * x;  // one failing node: its x; several: their mean
+#pragma GCC unroll 19
+              for (int q = 0; q < kQ; ++q) row[kOpp[q] * stride + x] = h[q];
+            }
+            if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
+            bad += row_bad;
+          }
+          tally.report(bad, first);
+        },
+        1);
+  });
+  bad_cell_ = tally.cell;
+  return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
+}
+
+template <class T>
+int LatticeSolver<T>::run_aa_odd() {
+  GuardTally tally;
+  const index_t ny = n_[1], nz = n_[2], rows = ny * nz, nx = n_[0], stride = nodes_;
+  T* a = a_.data();
+  const std::uint8_t* solid = solid_.data();
+  const CollisionParams<T> p = params_;
+  dispatch([&](auto op, auto sm, auto mk) {
+    constexpr Collision kOp = decltype(op)::value;
+    constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
+    for_each_chunk(
+        rows,
+        [&](index_t r0, index_t r1) {
+          long bad = 0;
+          index_t first = -1;
+          for (index_t r = r0; r < r1; ++r) {
+            const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
+            // Row pointers: read a[opp q][x - e_q], write a[q][x + e_q].
+            T* src[kQ];
+            T* dst[kQ];
+            for (int q = 0; q < kQ; ++q) {
+              const index_t rs = wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]);
+              const index_t rd = wrap(j + kE[q][1], n_[1]) + ny * wrap(k + kE[q][2], n_[2]);
+              src[q] = a + kOpp[q] * stride + rs * nx - kE[q][0];
+              dst[q] = a + q * stride + rd * nx + kE[q][0];
+            }
+            const std::uint8_t* __restrict m = solid + r * nx;
+            int row_bad = 0;
+            index_t bad_x = 0;
+            const index_t last = nx - 1;  // a local bound: stores cannot alias it
+                                          // Interior of the row: no x wrap.
+#pragma GCC ivdep
+            for (index_t x = 1; x < last; ++x) {
+              T h[kQ];
+#pragma GCC unroll 19
+              for (int q = 0; q < kQ; ++q) h[q] = src[q][x];
+              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+              row_bad += b;
+              bad_x += b * x;  // one failing node: its x; several: their mean
+#pragma GCC unroll 19
+              for (int q = 0; q < kQ; ++q) dst[q][x] = h[q];
+            }
+            // The two ends of the row wrap in x.
+            auto row_end = [&](int x) {
+              T h[kQ];
+              for (int q = 0; q < kQ; ++q) h[q] = src[q][wrap(x - kE[q][0], n_[0]) + kE[q][0]];
+              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+              row_bad += b;
+              bad_x += b * x;
+              for (int q = 0; q < kQ; ++q) dst[q][wrap(x + kE[q][0], n_[0]) - kE[q][0]] = h[q];
+            };
+            row_end(0);
+            if (nx > 1) row_end(static_cast<int>(nx - 1));
+            if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
+            bad += row_bad;
+          }
+          tally.report(bad, first);
+        },
+        1);
+  });
+  bad_cell_ = tally.cell;
+  return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
+}
+
+// Readable two-lattice reference: collide a -> b node by node, then pull b -> a.
+template <class T>
+int LatticeSolver<T>::run_reference() {
+  GuardTally tally;
+  const index_t stride = nodes_;
+  const CollisionParams<T> p = params_;
+  dispatch([&](auto op, auto sm, auto mk) {
+    constexpr Collision kOp = decltype(op)::value;
+    constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
+    for_each_chunk(
+        nodes_,
+        [&](index_t n0, index_t n1) {
+          long bad = 0;
+          index_t first = -1;
+          for (index_t n = n0; n < n1; ++n) {
+            T h[kQ];
+            for (int q = 0; q < kQ; ++q) h[q] = a_[q * stride + n];
+            const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && solid_[n]);
+            for (int q = 0; q < kQ; ++q) b_[q * stride + n] = h[q];
+            if (b && first < 0) first = n;
+            bad += b;
+          }
+          tally.report(bad, first);
+        },
+        1);
+  });
+  for_each_cell(nodes_, [&](index_t n) {
+    for (int q = 0; q < kQ; ++q)
+      a_[q * stride + n] = b_[q * stride + neighbour(n, -kE[q][0], -kE[q][1], -kE[q][2])];
+  });
+  bad_cell_ = tally.cell;
+  return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
+}
+
+template <class T>
+void LatticeSolver<T>::step() {
+  int bad;
+  if (config_.streaming == Streaming::kReference) {
+    bad = run_reference();
+    apply_links(View::kReference);
+  } else if ((steps_ & 1) == 0) {
+    bad = run_aa_even();
+    apply_links(View::kAaEven);
+  } else {
+    bad = run_aa_odd();
+    apply_links(View::kAaOdd);
+  }
+  ++steps_;
+  if (bad) raise_guard(bad_cell_);
+}
+
+// Names the failing cell (found inside the kernel) and what is wrong there now.
+template <class T>
+void LatticeSolver<T>::raise_guard(index_t cell) {
+  double rho = 0;
+  Vec3 u = Vec3::Zero();
+  moments(cell, rho, u);
+  const int i = static_cast<int>(cell % n_[0]), j = static_cast<int>((cell / n_[0]) % n_[1]),
+            k = static_cast<int>(cell / (static_cast<index_t>(n_[0]) * n_[1]));
+  const double h = config_.units.dx;
+  const std::string where = "cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                            std::to_string(k) + ") at (" + format_number((i + 0.5) * h) + ", " +
+                            format_number((j + 0.5) * h) + ", " + format_number((k + 0.5) * h) +
+                            ") m from the domain minimum";
+  const double mach = u.norm() / std::sqrt(kCs2);
+  const std::string what = !std::isfinite(rho) || !u.allFinite()
+                               ? "NaN in the fluid state"
+                               : "non-positive density or Mach above numerics.mach_limit = " +
+                                     format_number(config_.mach_limit) +
+                                     " (after the step: density " + format_number(rho) + ", Mach " +
+                                     format_number(mach) + ")";
+  throw NumericalError(steps_, "lbm " + where, what,
+                       "reduce numerics.dt (lower Mach), use numerics.collision = "
+                       "\"regularized\", add numerics.smagorinsky, or refine numerics.dx");
+}
+
+}  // namespace rwmi::lbm

@@ -1,0 +1,96 @@
+#pragma once
+// D3Q19 lattice Boltzmann solver (paper §2.3), standalone. Create with LbmSolver::create(config);
+// populations are stored as structure of arrays in float or double (config.precision), streamed
+// in place with the AA pattern (config.streaming = kFast) or with the two-lattice reference.
+// Fields are on the cell-centred node grid of DESIGN.md, n = i + N_x (j + N_y k).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/common/parallel.hpp"
+#include "solver/lbm/boundary_links.hpp"
+#include "solver/lbm/lbm_config.hpp"
+
+namespace rwmi::lbm {
+
+class LbmSolver {
+ public:
+  // Validates the configuration (InputError) and initialises the equilibrium at rho0 and
+  // config.initial_velocity.
+  static std::unique_ptr<LbmSolver> create(const LbmConfig& config);
+  virtual ~LbmSolver() = default;
+
+  // One time step: collide, stream, apply all boundary links. Throws NumericalError when the
+  // guard finds NaN, non-positive density or Mach above config.mach_limit (checked every step
+  // inside the collision kernel; the state then is that after the failing step).
+  virtual void step() = 0;
+  void run(long steps) {
+    for (long s = 0; s < steps; ++s) step();
+  }
+  long step_count() const { return steps_; }
+  double time() const { return steps_ * config_.units.dt; }
+  const LbmConfig& config() const { return config_; }
+  index_t node_count() const { return nodes_; }
+  index_t node_index(int i, int j, int k) const {
+    return i + static_cast<index_t>(config_.cells[0]) *
+                   (j + static_cast<index_t>(config_.cells[1]) * k);
+  }
+
+  // Geometry: solid flags per node (1 = solid), replacing any previous flags. Rebuilds the
+  // halfway bounce-back links of the solid surface (link group "solid").
+  virtual void set_solid(const std::vector<std::uint8_t>& solid) = 0;
+  const std::vector<std::uint8_t>& solid() const { return solid_; }
+
+  // Particle coupling hook: links applied every step from now on (replacing earlier ones);
+  // after each step, link_momentum(g) is the lattice momentum the fluid gave group g's wall in
+  // that step (= the lattice force on it), link_force_si(g) the same in newtons.
+  virtual void set_link_groups(std::vector<LinkGroup> groups) = 0;
+  const std::vector<Vec3>& link_momentum() const { return group_momentum_; }
+  Vec3 link_force_si(int group) const;
+  // Momentum given to each domain face (x_lo..z_hi) and to the solid-flag surface in the last
+  // step, lattice units.
+  const std::array<Vec3, 7>& wall_momentum() const { return wall_momentum_; }
+
+  // State access (lattice units, rho0 = 1). population(i, n) is f_i at node n after streaming
+  // (the input of the next collision), in either AA phase.
+  virtual double population(int i, index_t n) const = 0;
+  virtual void set_population(int i, index_t n, double f) = 0;
+  // Density and velocity (lattice units) of every node, Guo-shifted; solid nodes 1 and 0.
+  virtual void compute_moments(std::vector<double>& rho,
+                               std::array<std::vector<double>, 3>& u) const = 0;
+  // Sets node n to the equilibrium at density rho and velocity u (lattice units).
+  void set_equilibrium(index_t n, double rho, const Vec3& u);
+  // Density and velocity of node n from its populations (Eqs. 14-15 with Guo's F/2 shift).
+  void moments(index_t n, double& rho, Vec3& u) const;
+
+  // Macroscopic fields in SI (kg/m^3, m/s) as SoA arrays on the node grid; computed on demand
+  // and cached for the current step. Solid nodes report rho0 and zero velocity.
+  const std::array<std::vector<double>, 3>& velocity_si();
+  const std::vector<double>& density_si();
+
+  // tau, lattice viscosity, largest expected lattice velocity, Mach, grid Reynolds number.
+  std::string describe() const;
+  // Bytes moved per fluid-node update by the chosen streaming scheme (bandwidth model).
+  double bytes_per_update() const;
+
+ protected:
+  explicit LbmSolver(const LbmConfig& config);
+  void update_macroscopic();
+
+  LbmConfig config_;
+  index_t nodes_ = 0;
+  long steps_ = 0;
+  std::vector<std::uint8_t> solid_;
+  std::vector<Vec3> group_momentum_;
+  std::array<Vec3, 7> wall_momentum_{};
+  std::array<double, 3> force_lb_{};
+
+ private:
+  long macro_step_ = -1;
+  std::array<std::vector<double>, 3> velocity_;
+  std::vector<double> density_;
+};
+
+}  // namespace rwmi::lbm

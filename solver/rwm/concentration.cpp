@@ -1,0 +1,71 @@
+#include "solver/rwm/concentration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/rwm/velocity_samplers.hpp"
+
+namespace rwmi {
+namespace {
+
+// Node of the cell containing q on one axis (nodes are cell centres): wrapped on periodic
+// axes, clamped to [0, n-1] otherwise.
+int nearest_node(double q, double lo, double dx, int n, bool periodic) {
+  const double g = std::floor((q - lo) / dx);
+  if (periodic) {
+    if (!(g >= 0.0 && g < n)) {
+      const double w = g - n * std::floor(g / n);
+      return std::clamp(static_cast<int>(w), 0, n - 1);
+    }
+    return static_cast<int>(g);
+  }
+  if (!(g > 0.0)) return 0;
+  if (g >= n - 1) return n - 1;
+  return static_cast<int>(g);
+}
+
+}  // namespace
+
+void count_per_node(const SoluteParticles& particles, const NodeGrid& grid,
+                    std::vector<std::uint32_t>& out) {
+  out.assign(grid.node_count(), 0);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const int i = nearest_node(particles.x[p], grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
+    const int j = nearest_node(particles.y[p], grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1]);
+    const int k = nearest_node(particles.z[p], grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
+    ++out[grid.linear_index(i, j, k)];
+  }
+}
+
+void bin_concentration(const SoluteParticles& particles, double mass_per_particle,
+                       const NodeGrid& grid, Binning binning, std::vector<double>& out) {
+  const double per_particle = mass_per_particle / (grid.dx * grid.dx * grid.dx);  // Eq. 16
+  if (binning == Binning::kNearestNode) {
+    std::vector<std::uint32_t> counts;
+    count_per_node(particles, grid, counts);
+    out.resize(counts.size());
+    for (std::size_t n = 0; n < counts.size(); ++n) out[n] = per_particle * counts[n];
+    return;
+  }
+  // Cloud in cell: the trilinear weights of the velocity interpolation (axis_stencil), so the
+  // weights of one particle always sum to 1 -- wrapped across periodic seams, folded onto the
+  // outermost node on other axes (f = 0 there puts the whole weight on that node).
+  out.assign(grid.node_count(), 0.0);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const AxisStencil sx =
+        axis_stencil(particles.x[p], grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
+    const AxisStencil sy =
+        axis_stencil(particles.y[p], grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1]);
+    const AxisStencil sz =
+        axis_stencil(particles.z[p], grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
+    const int is[2] = {sx.i0, sx.i1}, js[2] = {sy.i0, sy.i1}, ks[2] = {sz.i0, sz.i1};
+    const double wx[2] = {1.0 - sx.f, sx.f}, wy[2] = {1.0 - sy.f, sy.f},
+                 wz[2] = {1.0 - sz.f, sz.f};
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a)
+          out[grid.linear_index(is[a], js[b], ks[c])] += per_particle * wx[a] * wy[b] * wz[c];
+  }
+}
+
+}  // namespace rwmi

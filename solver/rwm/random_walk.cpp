@@ -1,0 +1,295 @@
+#include "solver/rwm/random_walk.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+#include "solver/common/parallel.hpp"
+#include "solver/common/rng.hpp"
+#include "solver/rwm/normal_batch.hpp"
+
+namespace rwmi {
+
+// ---------------------------------------------------------------------------------------------
+// Domain boundaries of one axis.
+
+namespace {
+
+// Wraps q into [lo, hi) for a periodic axis. Far excursions (several periods) are reduced with
+// floor first; the final guard handles lo - tiny + L rounding up to hi.
+void wrap_periodic(double& q, double lo, double hi) {
+  const double length = hi - lo;
+  if (q < lo - 4.0 * length || q >= hi + 4.0 * length) {
+    q -= length * std::floor((q - lo) / length);
+  }
+  while (q < lo) q += length;
+  while (q >= hi) q -= length;
+  if (q < lo) q = lo;
+}
+
+// Both faces reflecting: the reflections form a 2L-periodic triangle wave, used directly for
+// very long steps; otherwise the image reflections are applied one at a time.
+int reflect_or_leave(double& q, int axis, double lo, double hi, FaceBoundary low,
+                     FaceBoundary high) {
+  const double length = hi - lo;
+  if (low == FaceBoundary::kReflecting && high == FaceBoundary::kReflecting &&
+      (q < lo - 4.0 * length || q > hi + 4.0 * length)) {
+    double r = std::fmod(q - lo, 2.0 * length);
+    if (r < 0.0) r += 2.0 * length;
+    q = (r > length) ? hi - (r - length) : lo + r;
+  }
+  for (;;) {
+    if (q < lo) {
+      if (low == FaceBoundary::kOpen) return 2 * axis;
+      q = 2.0 * lo - q;  // image reflection about the face x = lo
+    } else if (q > hi) {
+      if (high == FaceBoundary::kOpen) return 2 * axis + 1;
+      q = 2.0 * hi - q;  // image reflection about the face x = hi
+    } else {
+      return -1;
+    }
+  }
+}
+
+}  // namespace
+
+int apply_axis_boundary(double& q, int axis, const SoluteDomain& domain) {
+  const double lo = domain.lo[axis], hi = domain.hi[axis];
+  if (q >= lo && q < hi) return -1;
+  const FaceBoundary low = domain.faces[2 * axis], high = domain.faces[2 * axis + 1];
+  if (low == FaceBoundary::kPeriodic) {
+    wrap_periodic(q, lo, hi);
+    return -1;
+  }
+  return reflect_or_leave(q, axis, lo, hi, low, high);
+}
+
+namespace {
+
+// Boundaries for particle i after its move; marks it for removal when it left. Returns the face
+// it left through or -1.
+int apply_boundaries(SoluteParticles& p, std::size_t i, const SoluteDomain& domain) {
+  double* coord[3] = {&p.x[i], &p.y[i], &p.z[i]};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int face = apply_axis_boundary(*coord[axis], axis, domain);
+    if (face >= 0) {
+      p.mark_for_removal(i);
+      return face;
+    }
+  }
+  return -1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fast kernel: blocks of kNormalBatch particles, normals from the vectorised generator,
+// velocities from the concrete sampler, a vectorised in-box test, and the scalar boundary code
+// only for blocks with a particle outside the box.
+
+template <class Sampler>
+struct SamplerTraits {
+  static constexpr bool kZero = std::is_same_v<Sampler, ZeroFlow>;
+  static constexpr bool kConstant = std::is_same_v<Sampler, ConstantFlow>;
+  static constexpr bool kLattice = std::is_same_v<Sampler, LatticeVelocityField> ||
+                                   std::is_same_v<Sampler, LatticeVelocityFieldF>;
+};
+
+struct LeftCounts {
+  std::atomic<std::uint64_t> face[6];
+};
+
+template <class Sampler>
+void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& domain,
+                const RandomWalkParams& params, std::uint64_t step, index_t begin, index_t end,
+                LeftCounts& left) {
+  constexpr int kB = kNormalBatch;
+  const double dt = params.dt;
+  const double sigma = std::sqrt(2.0 * params.diffusion * params.dt);
+  const double lox = domain.lo.x(), loy = domain.lo.y(), loz = domain.lo.z();
+  const double hix = domain.hi.x(), hiy = domain.hi.y(), hiz = domain.hi.z();
+  double* const x = p.x.data();
+  double* const y = p.y.data();
+  double* const z = p.z.data();
+  const std::uint64_t* const ids = p.id.data();
+  const bool keep_prev = p.tracks_previous();
+  std::uint64_t local_left[6] = {0, 0, 0, 0, 0, 0};
+
+  alignas(64) std::uint64_t block_ids[kB];
+  alignas(64) double n0[kB], n1[kB], n2[kB];
+  alignas(64) double ux[kB], uy[kB], uz[kB];
+  double cx = 0.0, cy = 0.0, cz = 0.0;
+  if constexpr (SamplerTraits<Sampler>::kConstant) {
+    cx = sampler.u.x() * dt;
+    cy = sampler.u.y() * dt;
+    cz = sampler.u.z() * dt;
+  }
+
+  for (index_t b = begin; b < end; b += kB) {
+    const int m = static_cast<int>(std::min<index_t>(kB, end - b));
+    if (m == kB) {
+      std::memcpy(block_ids, ids + b, sizeof block_ids);
+    } else {
+      for (int i = 0; i < kB; ++i) block_ids[i] = i < m ? ids[b + i] : 0;
+    }
+    counter_normals3_batch(params.seed, block_ids, step, n0, n1, n2);
+    double* const bx = x + b;
+    double* const by = y + b;
+    double* const bz = z + b;
+    if (keep_prev) {
+      std::memcpy(p.x_prev.data() + b, bx, m * sizeof(double));
+      std::memcpy(p.y_prev.data() + b, by, m * sizeof(double));
+      std::memcpy(p.z_prev.data() + b, bz, m * sizeof(double));
+    }
+    int outside = 0;
+    if constexpr (SamplerTraits<Sampler>::kZero || SamplerTraits<Sampler>::kConstant) {
+      for (int i = 0; i < m; ++i) {
+        const double qx = bx[i] + cx + sigma * n0[i];
+        const double qy = by[i] + cy + sigma * n1[i];
+        const double qz = bz[i] + cz + sigma * n2[i];
+        bx[i] = qx;
+        by[i] = qy;
+        bz[i] = qz;
+        outside |= (qx < lox) | (qx >= hix) | (qy < loy) | (qy >= hiy) | (qz < loz) | (qz >= hiz);
+      }
+    } else {
+      if constexpr (SamplerTraits<Sampler>::kLattice) {
+        static_assert(Sampler::kMaxBlock >= kB);
+        sampler.sample_block(bx, by, bz, m, ux, uy, uz);
+      } else {
+        for (int i = 0; i < m; ++i) sampler.sample(bx[i], by[i], bz[i], ux[i], uy[i], uz[i]);
+      }
+      for (int i = 0; i < m; ++i) {
+        const double qx = bx[i] + ux[i] * dt + sigma * n0[i];
+        const double qy = by[i] + uy[i] * dt + sigma * n1[i];
+        const double qz = bz[i] + uz[i] * dt + sigma * n2[i];
+        bx[i] = qx;
+        by[i] = qy;
+        bz[i] = qz;
+        outside |= (qx < lox) | (qx >= hix) | (qy < loy) | (qy >= hiy) | (qz < loz) | (qz >= hiz);
+      }
+    }
+    if (outside) {
+      for (int i = 0; i < m; ++i) {
+        const int face = apply_boundaries(p, static_cast<std::size_t>(b + i), domain);
+        if (face >= 0) ++local_left[face];
+      }
+    }
+  }
+  for (int f = 0; f < 6; ++f) {
+    if (local_left[f]) left.face[f].fetch_add(local_left[f], std::memory_order_relaxed);
+  }
+}
+
+void finish_step(SoluteParticles& p, const LeftCounts& left, SoluteLedger& ledger) {
+  std::uint64_t total = 0;
+  for (int f = 0; f < 6; ++f) {
+    const std::uint64_t n = left.face[f].load();
+    ledger.record_left(f, n);
+    total += n;
+  }
+  if (total > 0) p.remove_marked();
+  ledger.set_present(p.size());
+}
+
+const NodeGrid* lattice_grid(const VelocitySampler& sampler) {
+  if (const auto* d = std::get_if<LatticeVelocityField>(&sampler)) return &d->grid;
+  if (const auto* f = std::get_if<LatticeVelocityFieldF>(&sampler)) return &f->grid;
+  return nullptr;
+}
+
+}  // namespace
+
+void random_walk_step(SoluteParticles& particles, const VelocitySampler& sampler,
+                      const SoluteDomain& domain, const RandomWalkParams& params,
+                      std::uint64_t step, SoluteLedger& ledger) {
+  if (const NodeGrid* grid = lattice_grid(sampler)) {
+    if (params.sort_interval > 0 && step % static_cast<std::uint64_t>(params.sort_interval) == 0)
+      sort_by_cell(particles, *grid);
+  }
+  if (particles.tracks_previous()) {
+    particles.x_prev.resize(particles.size());
+    particles.y_prev.resize(particles.size());
+    particles.z_prev.resize(particles.size());
+  }
+  LeftCounts left;
+  for (auto& f : left.face) f.store(0);
+  std::visit(
+      [&](const auto& concrete) {
+        for_each_chunk(
+            static_cast<index_t>(particles.size()),
+            [&](index_t begin, index_t end) {
+              step_chunk(particles, concrete, domain, params, step, begin, end, left);
+            },
+            kNormalBatch);
+      },
+      sampler);
+  finish_step(particles, left, ledger);
+}
+
+void random_walk_step_reference(SoluteParticles& particles, const VelocitySampler& sampler,
+                                const SoluteDomain& domain, const RandomWalkParams& params,
+                                std::uint64_t step, SoluteLedger& ledger) {
+  const double sigma = std::sqrt(2.0 * params.diffusion * params.dt);
+  LeftCounts left;
+  for (auto& f : left.face) f.store(0);
+  if (particles.tracks_previous()) {
+    particles.x_prev = particles.x;
+    particles.y_prev = particles.y;
+    particles.z_prev = particles.z;
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const Vec3 u = velocity_at(sampler, particles.position(i));
+    const auto zeta = counter_normals3(params.seed, particles.id[i], step);
+    particles.x[i] += u.x() * params.dt + sigma * zeta[0];
+    particles.y[i] += u.y() * params.dt + sigma * zeta[1];
+    particles.z[i] += u.z() * params.dt + sigma * zeta[2];
+    const int face = apply_boundaries(particles, i, domain);
+    if (face >= 0) left.face[face].fetch_add(1);
+  }
+  finish_step(particles, left, ledger);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Counting sort by lattice cell (i fastest, as the node arrays), so that consecutive particles
+// read neighbouring nodes and the field is swept in memory order. Grids with more than 2^22
+// cells are sorted by groups of 2, 4, ... cells along x to keep the histogram small. Keys in
+// parallel; histogram, prefix sum and scatter serial (stable, so the order -- and everything
+// downstream -- is deterministic); the gathers in parallel.
+
+void sort_by_cell(SoluteParticles& particles, const NodeGrid& grid) {
+  const index_t n = static_cast<index_t>(particles.size());
+  if (n < 2) return;
+  auto& s = particles.scratch;
+  const int nx = grid.n[0], ny = grid.n[1], nz = grid.n[2];
+  int shift = 0;
+  while ((static_cast<std::uint64_t>((nx + (1 << shift) - 1) >> shift) * ny * nz) > (1u << 22) &&
+         (1 << shift) < nx)
+    ++shift;
+  const std::uint32_t groups_x = static_cast<std::uint32_t>((nx + (1 << shift) - 1) >> shift);
+  const std::uint32_t buckets =
+      groups_x * static_cast<std::uint32_t>(ny) * static_cast<std::uint32_t>(nz);
+  s.keys.resize(particles.size());
+  s.order.resize(particles.size());
+  s.counts.assign(buckets + 1, 0);
+  const double* x = particles.x.data();
+  const double* y = particles.y.data();
+  const double* z = particles.z.data();
+  std::uint32_t* keys = s.keys.data();
+  const double inv_dx = 1.0 / grid.dx, lox = grid.lo.x(), loy = grid.lo.y(), loz = grid.lo.z();
+  for_each_index(n, [=](index_t p) {
+    const int i = std::clamp(static_cast<int>(std::floor((x[p] - lox) * inv_dx)), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor((y[p] - loy) * inv_dx)), 0, ny - 1);
+    const int k = std::clamp(static_cast<int>(std::floor((z[p] - loz) * inv_dx)), 0, nz - 1);
+    keys[p] = (static_cast<std::uint32_t>(i) >> shift) +
+              groups_x * (static_cast<std::uint32_t>(j) + static_cast<std::uint32_t>(ny) * k);
+  });
+  std::uint32_t* counts = s.counts.data();
+  for (index_t p = 0; p < n; ++p) ++counts[keys[p] + 1];
+  for (std::uint32_t b = 0; b < buckets; ++b) counts[b + 1] += counts[b];
+  std::uint32_t* order = s.order.data();
+  for (index_t p = 0; p < n; ++p) order[counts[keys[p]]++] = static_cast<std::uint32_t>(p);
+  particles.permute(s.order);
+}
+
+}  // namespace rwmi

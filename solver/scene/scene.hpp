@@ -1,0 +1,107 @@
+#pragma once
+// A validated scene: the plain, SI-unit description of one simulation, read from a JSON scene
+// file (scene_parser.hpp; the file format is documented in docs/scene.md). Every value here has
+// passed validation: ranges, types, and consistency between sections.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/common/vec.hpp"
+#include "solver/rwm/concentration.hpp"
+#include "solver/rwm/solute_domain.hpp"
+
+namespace rwmi::scene {
+
+struct DomainConfig {
+  Vec3 min = Vec3::Zero();  // [m]
+  Vec3 max = Vec3::Ones();  // [m]
+  double dx = 1.0;          // lattice spacing [m]
+  std::array<int, 3> cells = {1, 1, 1};
+  // Face order x-, x+, y-, y+, z-, z+ (solver/rwm/solute_domain.hpp).
+  std::array<FaceBoundary, 6> faces = {FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
+                                       FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
+                                       FaceBoundary::kPeriodic, FaceBoundary::kPeriodic};
+  long long node_count() const { return static_cast<long long>(cells[0]) * cells[1] * cells[2]; }
+  SoluteDomain solute_domain() const;  // the box and faces in rwm's form
+};
+
+// Prescribed flow fields. A lattice-Boltzmann flow ("lbm") arrives with a later issue; it will
+// add a model here and a module to the plan.
+enum class FlowModel { kZero, kConstant, kPoiseuille, kShear };
+
+struct FluidConfig {
+  FlowModel model = FlowModel::kZero;
+  Vec3 velocity = Vec3::Zero();  // constant: the velocity [m/s]
+  // poiseuille: u_flow(s) = max_velocity * 4 s (H - s) / H^2 between walls on the two faces
+  // normal to wall_axis (s measured from the low face, H the domain width along wall_axis).
+  // shear: u_flow(s) = shear_rate * (s - centre), s along wall_axis, centre = mid-domain.
+  int flow_axis = 0;
+  int wall_axis = 2;
+  double max_velocity = 0.0;                                  // [m/s]
+  double shear_rate = 0.0;                                    // [1/s]
+  double max_speed(const struct DomainConfig& domain) const;  // largest |u| in the domain [m/s]
+};
+
+enum class SourceKind { kPoint, kBox, kBand, kSphere, kFile };
+
+struct SourceConfig {
+  SourceKind kind = SourceKind::kPoint;
+  long long count = 0;
+  Vec3 position = Vec3::Zero();  // point: the position; sphere: the centre [m]
+  Vec3 min = Vec3::Zero();       // box, and band after expansion to the domain [m]
+  Vec3 max = Vec3::Zero();
+  double radius = 0.0;          // sphere [m]
+  int axis = 2;                 // band: normal axis
+  double center = 0.0;          // band: centre along the axis [m]
+  double thickness = 0.0;       // band: thickness [m]
+  std::filesystem::path file;   // file: resolved path of the position file
+  std::vector<Vec3> positions;  // file: the positions read from it (validated in the domain)
+};
+
+struct SoluteConfig {
+  bool enabled = false;            // false when the scene has no solute section / no sources
+  double diffusion = 0.0;          // [m^2/s]
+  double mass_per_particle = 0.0;  // [kg]
+  double total_mass = 0.0;         // [kg]
+  std::vector<SourceConfig> sources;
+  std::uint64_t seed = 1;
+  Binning binning = Binning::kNearestNode;
+  long long particle_count() const;
+};
+
+struct OutputConfig {
+  std::filesystem::path dir = "out";
+  long long every_steps = 0;  // > 0: every N steps
+  double every_time = 0.0;    // > 0: every dt of simulated time [s]
+  bool write_concentration = true;
+  bool write_velocity = false;
+  bool particles_enabled = true;
+  long long particles_subsample = 0;  // 0 = all particles
+};
+
+struct NumericsConfig {
+  double dt = 1.0;        // [s]
+  long long steps = 0;    // number of time steps
+  double end_time = 0.0;  // steps * dt [s]
+  int threads = 0;        // 0 = all cores
+};
+
+struct Scene {
+  DomainConfig domain;
+  FluidConfig fluid;
+  SoluteConfig solute;
+  OutputConfig output;
+  NumericsConfig numerics;
+  nlohmann::json source;  // the scene as read, after --set overrides
+};
+
+const char* axis_name(int axis);  // "x", "y", "z"
+const char* flow_model_name(FlowModel model);
+const char* source_kind_name(SourceKind kind);
+const char* binning_name(Binning binning);  // "nearest", "cic"
+
+}  // namespace rwmi::scene

@@ -1,0 +1,44 @@
+#pragma once
+// The output of a run: on each scheduled step one .vti of node fields (concentration, and the
+// velocity of the prescribed flow), one .vtp of the solute particles (optionally a fixed
+// subsample), and a .pvd collection per series rewritten after every file. All files are
+// written under temporary names and renamed (solver/io).
+#include <filesystem>
+#include <vector>
+
+#include "solver/io/pvd_collection.hpp"
+#include "solver/io/vtk_writers.hpp"
+#include "solver/rwm/node_grid.hpp"
+#include "solver/rwm/solute_particles.hpp"
+#include "solver/rwm/velocity_samplers.hpp"
+#include "solver/scene/scene.hpp"
+
+namespace rwmi::scene {
+
+class SceneOutput {
+ public:
+  // Creates the output folder. `sampler` gives the velocity written on the nodes.
+  SceneOutput(const Scene& scene, std::filesystem::path dir, const NodeGrid& grid,
+              const VelocitySampler& sampler);
+
+  // Writes the files of one output step. `concentration` is used when concentration is written.
+  void write(long long step, double time_s, const SoluteParticles& particles,
+             const std::vector<double>& concentration);
+
+  const std::filesystem::path& dir() const { return dir_; }
+  long long files_written() const { return files_written_; }
+  static std::string series_file(const std::string& series, long long step, int width,
+                                 const std::string& extension);
+
+ private:
+  bool write_fields_, write_concentration_, write_velocity_, write_particles_;
+  long long subsample_;
+  int width_;
+  std::filesystem::path dir_;
+  io::GridGeometry geometry_;
+  std::vector<double> ux_, uy_, uz_;  // the prescribed flow on the nodes
+  io::PvdCollection fields_pvd_, particles_pvd_;
+  long long files_written_ = 0;
+};
+
+}  // namespace rwmi::scene

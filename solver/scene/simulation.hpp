@@ -1,0 +1,89 @@
+#pragma once
+// The time loop of a scene (DESIGN.md, "One time step"). This version runs the random-walk
+// solute in a prescribed flow: move the solute (Eq. 2) and apply the domain boundaries every
+// step; on output steps only, bin the concentration (Eq. 16), write the files, and check the
+// solute ledger exactly.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/rwm/node_grid.hpp"
+#include "solver/rwm/random_walk.hpp"
+#include "solver/rwm/solute_domain.hpp"
+#include "solver/rwm/solute_ledger.hpp"
+#include "solver/rwm/solute_particles.hpp"
+#include "solver/rwm/velocity_samplers.hpp"
+#include "solver/scene/module_plan.hpp"
+#include "solver/scene/scene.hpp"
+
+namespace rwmi::scene {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> out_dir;  // overrides output.dir
+  std::optional<int> threads;                    // overrides numerics.threads
+  std::FILE* log = stderr;                       // plan, progress and summary; null = silent
+  double progress_interval_s = 10.0;             // plain progress lines when not a terminal
+};
+
+struct RunSummary {
+  long long steps = 0;
+  double simulated_time_s = 0.0;
+  double wall_s = 0.0;          // whole run, including setup and output
+  double walk_wall_s = 0.0;     // the random-walk steps only
+  double output_wall_s = 0.0;   // binning and writing
+  double particle_steps = 0.0;  // sum over steps of the particles moved
+  long long outputs = 0;
+  int threads = 1;
+  SoluteLedger ledger;
+
+  double particle_steps_per_s() const { return walk_wall_s > 0 ? particle_steps / walk_wall_s : 0; }
+  double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0; }
+  std::string text() const;  // the final summary lines
+  nlohmann::json to_json() const;
+};
+
+// The state of a running scene (exposed for tests; `run_scene` is the one-call form).
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+
+  const SoluteParticles& particles() const { return particles_; }
+  const SoluteLedger& ledger() const { return ledger_; }
+  const NodeGrid& grid() const { return grid_; }
+  const VelocitySampler& sampler() const { return sampler_; }
+  long long step() const { return step_; }
+  double time() const { return static_cast<double>(step_) * scene_.numerics.dt; }
+
+  void advance();  // one time step
+  // Concentration (kg/m^3) on the nodes, Eq. 16, with the scene's binning.
+  const std::vector<double>& bin_concentration();
+  // Throws NumericalError unless injected = present + left + removed, and when a particle
+  // position is not finite.
+  void check_state() const;
+
+ private:
+  void inject_sources();
+
+  Scene scene_;
+  SoluteDomain domain_;
+  NodeGrid grid_;
+  VelocitySampler sampler_;
+  RandomWalkParams walk_;
+  SoluteParticles particles_;
+  SoluteLedger ledger_;
+  std::vector<double> concentration_;
+  long long step_ = 0;
+};
+
+// The rwm velocity sampler of the scene's prescribed flow.
+VelocitySampler make_sampler(const Scene& scene);
+
+// Runs the whole scene: plan, outputs at the scheduled steps, progress, final summary (also
+// written as summary.json in the output folder, next to scene.json, the scene as run).
+RunSummary run_scene(const Scene& scene, const RunOptions& options = {});
+
+}  // namespace rwmi::scene

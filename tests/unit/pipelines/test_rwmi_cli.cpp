@@ -1,0 +1,170 @@
+// The rwmi command line, run as a separate process: exit codes (0 ok, 2 bad input), messages
+// that name key, value and valid range, files written by `run`, nothing written by `check` or
+// by a rejected scene, --set overrides and --version.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `rwmi <arguments>` in folder `cwd`.
+Result rwmi(const std::string& arguments, const fs::path& cwd = fs::temp_directory_path()) {
+  const std::string command =
+      "cd '" + cwd.string() + "' && '" RWMI_BINARY "' " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("rwmi_test_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// 2000 particles in a 1 cm cube, 10 steps, output every 5 steps: well under a second.
+const char* kSmallScene = R"({
+  "domain": {"min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "dx": 1e-3},
+  "fluid": {"model": "constant", "velocity": [1, 0, 0]},
+  "particles": [],
+  "solute": {"diffusion": 1e-4, "sources": [
+    {"type": "point", "position": [0.005, 0.005, 0.005], "count": 2000}]},
+  "output": {"dir": "result", "every_steps": 5, "particles": {"subsample": 100}},
+  "numerics": {"dt": 1e-4, "steps": 10}
+})";
+
+fs::path write_scene(const fs::path& dir, const std::string& text,
+                     const std::string& name = "scene.json") {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+size_t file_count(const fs::path& dir) {
+  size_t n = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) n += entry.is_regular_file();
+  return n;
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(RwmiCli, Version) {
+  const Result r = rwmi("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "rwmi 0.")) << r.output;
+}
+
+TEST(RwmiCli, RunWritesSeriesAndSummary) {
+  const fs::path dir = fresh_dir("run");
+  write_scene(dir, kSmallScene);
+  const Result r = rwmi("run scene.json --threads 2", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "balanced")) << r.output;
+  EXPECT_TRUE(has(r.output, "particle-steps/s")) << r.output;
+  for (const char* name : {"fields.pvd", "solute.pvd", "fields_000000.vti", "fields_000005.vti",
+                           "fields_000010.vti", "solute_000010.vtp", "scene.json", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir / "result" / name)) << name;
+  for (const auto& entry : fs::directory_iterator(dir / "result"))
+    EXPECT_FALSE(has(entry.path().filename().string(), ".tmp-")) << entry.path();
+}
+
+TEST(RwmiCli, OutOptionAndSetOverrides) {
+  const fs::path dir = fresh_dir("set");
+  write_scene(dir, kSmallScene);
+  const Result r = rwmi(
+      "run scene.json --out elsewhere --set numerics.steps=3 --set output.every_steps=1 "
+      "--set solute.seed=7 -q",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "result"));
+  EXPECT_TRUE(fs::exists(dir / "elsewhere" / "fields_000003.vti"));
+  EXPECT_FALSE(fs::exists(dir / "elsewhere" / "fields_000004.vti"));
+  // The scene as run records the overrides.
+  std::ifstream in(dir / "elsewhere" / "scene.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(has(text, "\"seed\": 7")) << text;
+}
+
+TEST(RwmiCli, UnknownSetPathFailsWithExit2) {
+  const fs::path dir = fresh_dir("set_unknown");
+  write_scene(dir, kSmallScene);
+  const Result r = rwmi("run scene.json --set numerics.time_step=1e-4", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "numerics.time_step")) << r.output;
+  EXPECT_TRUE(has(r.output, "dt")) << r.output;  // lists the valid keys
+  EXPECT_EQ(file_count(dir), 1u);                // only the scene file
+}
+
+TEST(RwmiCli, BadSceneExit2WithKeyValueRangeAndNothingWritten) {
+  const fs::path dir = fresh_dir("bad");
+  std::string bad = kSmallScene;
+  bad.replace(bad.find("\"diffusion\": 1e-4"), 17, "\"diffusion\": -5");
+  write_scene(dir, bad);
+  const Result r = rwmi("run scene.json", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "solute.diffusion")) << r.output;
+  EXPECT_TRUE(has(r.output, "-5")) << r.output;
+  EXPECT_TRUE(has(r.output, ">= 0 [m^2/s]")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "result"));
+  EXPECT_EQ(file_count(dir), 1u);
+
+  write_scene(dir, "{ not json", "broken.json");
+  const Result broken = rwmi("run broken.json", dir);
+  EXPECT_EQ(broken.exit_code, 2) << broken.output;
+  EXPECT_TRUE(has(broken.output, "broken.json")) << broken.output;
+
+  const Result missing = rwmi("run no_such_scene.json", dir);
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+
+  const Result bad_threads = rwmi("run scene.json --threads many", dir);
+  EXPECT_EQ(bad_threads.exit_code, 2) << bad_threads.output;
+  EXPECT_FALSE(fs::exists(dir / "result"));
+}
+
+TEST(RwmiCli, CheckPrintsThePlanAndWritesNothing) {
+  const fs::path dir = fresh_dir("check");
+  write_scene(dir, kSmallScene);
+  const Result r = rwmi("check scene.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* part : {"valid", "units: dx = 0.001 m", "10 steps", "3 outputs", "rwm on",
+                           "lbm off", "memory estimate", "2000 particles"})
+    EXPECT_TRUE(has(r.output, part)) << part << "\n" << r.output;
+  EXPECT_EQ(file_count(dir), 1u);
+
+  const Result d = rwmi("check", dir);  // the embedded default scene
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_TRUE(has(d.output, "1000000 particles")) << d.output;
+  EXPECT_TRUE(has(d.output, "11 outputs")) << d.output;
+  EXPECT_EQ(file_count(dir), 1u);
+}
+
+TEST(RwmiCli, ShippedScenesAreValid) {
+  for (const char* name :
+       {"default.json", "paper_3_1_no_flow.json", "paper_3_1_constant_flow.json"}) {
+    const Result r = rwmi(std::string("check '") + RWMI_SCENES_DIR + "/" + name + "'");
+    EXPECT_EQ(r.exit_code, 0) << name << "\n" << r.output;
+  }
+}
