@@ -12,7 +12,7 @@ if(RWMI_BUILD_TESTS)
   # with small overlaps and decayed kinetic energy.
   add_test(NAME dem_demo_small
     COMMAND rwmi-dem-demo ${PROJECT_SOURCE_DIR}/pipelines/scenes/dem_pour.json --particles 30
-            --duration 0.8 --check --out ${PROJECT_BINARY_DIR}/test-output/dem_demo_small
+            --box 0.05 --duration 1.0 --check --out ${PROJECT_BINARY_DIR}/test-output/dem_demo_small
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(dem_demo_small PROPERTIES LABELS quick TIMEOUT 300)
 endif()

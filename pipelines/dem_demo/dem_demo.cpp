@@ -4,7 +4,8 @@
 // series (point arrays particle_id, shape_id, velocity) and the particle centres as a second
 // series, each with a .pvd collection.
 //
-//   rwmi-dem-demo [scene.json] [--particles N] [--duration T] [--out DIR] [--no-output] [--check]
+//   rwmi-dem-demo [scene.json] [--particles N] [--duration T] [--box L] [--out DIR]
+//                 [--no-output] [--check]
 //
 // --check exits with status 1 unless the particles came to rest above the floor (kinetic
 // energy < 1e-4 of m g R_eq summed, max overlap < 0.5 R_s, every centre above the floor).
@@ -48,6 +49,7 @@ struct Options {
   std::string scene = "pipelines/scenes/dem_pour.json";
   int particles = -1;
   double duration = -1.0;
+  double box = -1.0;  // --box: square base side [m] (overrides domain.box x and y)
   std::string out;
   bool output = true;
   bool check = false;
@@ -61,13 +63,24 @@ Options parse_arguments(int argc, char** argv) {
       if (a + 1 >= argc) throw InputError(arg, "", "a value after " + arg);
       return argv[++a];
     };
-    if (arg == "--particles") o.particles = std::stoi(next());
-    else if (arg == "--duration") o.duration = std::stod(next());
-    else if (arg == "--out") o.out = next();
-    else if (arg == "--no-output") o.output = false;
-    else if (arg == "--check") o.check = true;
-    else if (!arg.empty() && arg[0] != '-') o.scene = arg;
-    else throw InputError("argument", arg, "scene.json --particles N --duration T --out DIR --no-output --check");
+    if (arg == "--particles")
+      o.particles = std::stoi(next());
+    else if (arg == "--duration")
+      o.duration = std::stod(next());
+    else if (arg == "--out")
+      o.out = next();
+    else if (arg == "--box")
+      o.box = std::stod(next());
+    else if (arg == "--no-output")
+      o.output = false;
+    else if (arg == "--check")
+      o.check = true;
+    else if (!arg.empty() && arg[0] != '-')
+      o.scene = arg;
+    else
+      throw InputError(
+          "argument", arg,
+          "scene.json --particles N --duration T --box L --out DIR --no-output --check");
   }
   return o;
 }
@@ -82,7 +95,8 @@ Material read_material(const nlohmann::json& j) {
   Material m;
   m.density = j.value("density", m.density);
   m.normal_stiffness = j.value("normal_stiffness", m.normal_stiffness);
-  m.tangential_stiffness_ratio = j.value("tangential_stiffness_ratio", m.tangential_stiffness_ratio);
+  m.tangential_stiffness_ratio =
+      j.value("tangential_stiffness_ratio", m.tangential_stiffness_ratio);
   m.restitution = j.value("restitution", m.restitution);
   m.friction = j.value("friction", m.friction);
   m.rolling_friction = j.value("rolling_friction", m.rolling_friction);
@@ -232,19 +246,24 @@ int run(const Options& opt) {
   const double dilation = jp.value("dilation_fraction", 0.2);
   const Material material = read_material(jp.value("material", nlohmann::json::object()));
   const auto box_json = scene.at("domain").at("box");
-  const Vec3 box(box_json.at(0), box_json.at(1), box_json.at(2));
+  const Vec3 box(opt.box > 0 ? opt.box : box_json.at(0).get<double>(),
+                 opt.box > 0 ? opt.box : box_json.at(1).get<double>(),
+                 box_json.at(2).get<double>());
   const double pour_height = scene.at("domain").value("pour_height", 3.0 * box.z());
-  const double duration = opt.duration > 0 ? opt.duration : scene.at("numerics").value("duration", 1.5);
+  const double duration =
+      opt.duration > 0 ? opt.duration : scene.at("numerics").value("duration", 1.5);
   const double interval = scene.at("output").value("interval", 0.05);
-  const fs::path out = opt.out.empty() ? fs::path(scene.at("output").value("directory", "out/dem_pour"))
-                                       : fs::path(opt.out);
+  const fs::path out = opt.out.empty()
+                           ? fs::path(scene.at("output").value("directory", "out/dem_pour"))
+                           : fs::path(opt.out);
 
   Stopwatch setup;
   std::vector<Shape> shapes;
   std::vector<ContactShape> contact_shapes;
   for (const auto& file : jp.at("shapes")) {
     Shape s;
-    s.metaball = scaled_to_equivalent_radius(read_shape_file(file.get<std::string>()).shape, radius);
+    s.metaball =
+        scaled_to_equivalent_radius(read_shape_file(file.get<std::string>()).shape, radius);
     s.contact = contact_shape_from_metaball(s.metaball, dilation * radius);
     if (opt.output) s.mesh = metaball_surface_mesh(s.metaball, SurfaceMeshOptions{24, true});
     contact_shapes.push_back(s.contact);
@@ -282,9 +301,9 @@ int run(const Options& opt) {
     const Vec3 x((in_layer % nx + 0.5) * box.x() / nx, (in_layer / nx + 0.5) * box.y() / ny,
                  r_max * 1.1 + layer * spacing);
     if (x.z() + r_max > pour_height)
-      throw InputError("domain.pour_height", format_number(pour_height),
-                       ">= " + format_number(x.z() + r_max) + " m for " + std::to_string(count) +
-                           " particles");
+      throw InputError(
+          "domain.pour_height", format_number(pour_height),
+          ">= " + format_number(x.z() + r_max) + " m for " + std::to_string(count) + " particles");
     dem.add_particle(k % static_cast<int>(shapes.size()), 0, x,
                      Quat(g(rng), g(rng), g(rng), g(rng)).normalized(),
                      0.05 * Vec3(g(rng), g(rng), 0.0));
@@ -367,6 +386,7 @@ int run(const Options& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines appear at once in logs
   try {
     return run(parse_arguments(argc, argv));
   } catch (const InputError& e) {

@@ -31,7 +31,8 @@ void register_image_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--out", args->out, "write the metaball shape file (JSON)");
   cmd->add_option("--name", args->name, "name stored in the shape file");
   cmd->add_option("--decimate", args->decimate, "decimate the repaired mesh to ~N triangles");
-  cmd->add_option("--write-mesh", args->write_mesh, "write the repaired input mesh (.ply/.stl/.vtp)");
+  cmd->add_option("--write-mesh", args->write_mesh,
+                  "write the repaired input mesh (.ply/.stl/.vtp)");
   cmd->add_option("--surface", args->surface, "write the fitted metaball surface (.vtp)");
   cmd->callback([args, &status]() {
     run_reporting_errors(status, [&]() {

@@ -30,17 +30,18 @@ void register_shape_command(CLI::App& app, CommandStatus& status) {
       if (args->radius != 0.0) shape = scaled_to_equivalent_radius(shape, args->radius);
       const ShapeFeatures f = compute_shape_features(shape);
       if (args->json) {
-        nlohmann::json j = {{"sphericity", f.sphericity},
-                            {"circularity", f.circularity},
-                            {"dns", f.dns},
-                            {"csf", f.csf},
-                            {"max_projected_area", f.max_projected_area},
-                            {"volume", f.volume},
-                            {"surface_area", f.surface_area},
-                            {"projected_perimeter", f.projected_perimeter},
-                            {"nominal_diameter", f.nominal_diameter},
-                            {"surface_equivalent_diameter", f.surface_equivalent_diameter},
-                            {"axis_lengths", {f.axis_lengths[0], f.axis_lengths[1], f.axis_lengths[2]}}};
+        nlohmann::json j = {
+            {"sphericity", f.sphericity},
+            {"circularity", f.circularity},
+            {"dns", f.dns},
+            {"csf", f.csf},
+            {"max_projected_area", f.max_projected_area},
+            {"volume", f.volume},
+            {"surface_area", f.surface_area},
+            {"projected_perimeter", f.projected_perimeter},
+            {"nominal_diameter", f.nominal_diameter},
+            {"surface_equivalent_diameter", f.surface_equivalent_diameter},
+            {"axis_lengths", {f.axis_lengths[0], f.axis_lengths[1], f.axis_lengths[2]}}};
         std::printf("%s\n", j.dump(2).c_str());
       } else {
         std::printf("shape %s (%zu control points, length unit %s)\n", args->path.c_str(),

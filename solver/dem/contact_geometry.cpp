@@ -35,7 +35,9 @@ Vec3 limit_length(const Vec3& v, double max_length) {
   return n > max_length ? Vec3(v * (max_length / n)) : v;
 }
 
-bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 // Stage 1 (Eqs. 6-7): Newton-Raphson on grad(f0 + f1) = 0 with a backtracking line search.
 bool saddle_newton(const CoreView& c0, const CoreView& c1, double scale,
@@ -81,11 +83,11 @@ std::vector<ControlPair> control_pairs(const CoreView& c0, const CoreView& c1, i
       all.push_back(p);
     }
   const std::size_t keep = std::min<std::size_t>(count, all.size());
-  std::partial_sort(all.begin(), all.begin() + keep, all.end(),
-                    [](const ControlPair& a, const ControlPair& b) {
-                      return a.inner_gap < b.inner_gap || (a.inner_gap == b.inner_gap &&
-                                                           (a.i < b.i || (a.i == b.i && a.j < b.j)));
-                    });
+  std::partial_sort(
+      all.begin(), all.begin() + keep, all.end(), [](const ControlPair& a, const ControlPair& b) {
+        return a.inner_gap < b.inner_gap ||
+               (a.inner_gap == b.inner_gap && (a.i < b.i || (a.i == b.i && a.j < b.j)));
+      });
   all.resize(keep);
   while (all.size() > 1 && all.back().inner_gap > all.front().inner_gap + window) all.pop_back();
   return all;
@@ -115,22 +117,11 @@ bool polish(const CoreView& c0, const CoreView& c1, double scale, const ContactS
   using Mat8 = Eigen::Matrix<double, 8, 8>;
   const double max_step = 0.25 * scale;
   const double inv_l2 = 1.0 / (scale * scale);
-  auto residual = [&](const Vec3& a, const Vec3& b, double lam, double mu, Vec8& r) {
-    double f0, f1;
-    Vec3 g0, g1;
-    core_value_gradient(c0, a, f0, g0);
-    core_value_gradient(c1, b, f1, g1);
-    r.segment<3>(0) = a - b - lam * g0;
-    r.segment<3>(3) = b - a - mu * g1;
-    r(6) = f0 - 1.0;
-    r(7) = f1 - 1.0;
-    return (r.head<6>().squaredNorm()) * inv_l2 + r(6) * r(6) + r(7) * r(7);
-  };
   Vec3 a = c.a, b = c.b;
   double lam = c.lambda, mu = c.mu;
+  CoreFgh p0 = core_fgh(c0, a), p1 = core_fgh(c1, b);
   for (int it = 0; it < o.max_polish_iterations; ++it) {
     ++c.iterations;
-    const CoreFgh p0 = core_fgh(c0, a), p1 = core_fgh(c1, b);
     Vec8 r;
     r.segment<3>(0) = a - b - lam * p0.g;
     r.segment<3>(3) = b - a - mu * p1.g;
@@ -160,27 +151,35 @@ bool polish(const CoreView& c0, const CoreView& c1, double scale, const ContactS
     j.block<1, 3>(7, 3) = p1.g.transpose();
     const Vec8 step = j.partialPivLu().solve(-r);
     if (!step.allFinite()) return false;
-    Vec3 da = limit_length(step.segment<3>(0), max_step);
-    Vec3 db = limit_length(step.segment<3>(3), max_step);
+    const Vec3 da = limit_length(step.segment<3>(0), max_step);
+    const Vec3 db = limit_length(step.segment<3>(3), max_step);
+    // Backtracking on the residual; the accepted trial's f, grad, Hessian are reused by the
+    // next iteration.
     double alpha = 1.0;
-    Vec8 trial;
     for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
-      if (residual(a + alpha * da, b + alpha * db, lam + alpha * step(6), mu + alpha * step(7),
-                   trial) < (1.0 - 1e-4 * alpha) * merit)
+      const Vec3 at = a + alpha * da, bt = b + alpha * db;
+      const double lt = lam + alpha * step(6), mt = mu + alpha * step(7);
+      const CoreFgh q0 = core_fgh(c0, at), q1 = core_fgh(c1, bt);
+      const double m =
+          ((at - bt - lt * q0.g).squaredNorm() + (bt - at - mt * q1.g).squaredNorm()) * inv_l2 +
+          (q0.f - 1.0) * (q0.f - 1.0) + (q1.f - 1.0) * (q1.f - 1.0);
+      if (m < (1.0 - 1e-4 * alpha) * merit || ls == 11) {
+        a = at;
+        b = bt;
+        lam = lt;
+        mu = mt;
+        p0 = q0;
+        p1 = q1;
         break;
+      }
     }
-    a += alpha * da;
-    b += alpha * db;
-    lam += alpha * step(6);
-    mu += alpha * step(7);
   }
   return false;
 }
 
 // Closest point x on core c to p: Newton on x - p - nu grad f(x) = 0, f(x) = 1 from x (on or
 // near the surface), with a line search; returns false when it does not converge.
-bool closest_point_on_core(const CoreView& c, const Vec3& p, double scale, double tol,
-                           Vec3& x) {
+bool closest_point_on_core(const CoreView& c, const Vec3& p, double scale, double tol, Vec3& x) {
   using Vec4 = Eigen::Matrix<double, 4, 1>;
   using Mat4 = Eigen::Matrix<double, 4, 4>;
   double f;
@@ -209,8 +208,7 @@ bool closest_point_on_core(const CoreView& c, const Vec3& p, double scale, doubl
       Vec3 gt;
       core_value_gradient(c, x + alpha * dx, ft, gt);
       const Vec3 rt = x + alpha * dx - p - (nu + alpha * step(3)) * gt;
-      if (rt.squaredNorm() * inv_l2 + (ft - 1.0) * (ft - 1.0) < (1.0 - 1e-4 * alpha) * merit)
-        break;
+      if (rt.squaredNorm() * inv_l2 + (ft - 1.0) * (ft - 1.0) < (1.0 - 1e-4 * alpha) * merit) break;
     }
     x += alpha * dx;
     nu += alpha * step(3);
@@ -257,7 +255,7 @@ bool polish_safeguarded(const CoreView& c0, const CoreView& c1, double scale,
     return true;
   }
   c.iterations = trial.iterations;
-  for (int k = 0; k < 500; ++k) {
+  for (int k = 0; k < 40; ++k) {
     const Vec3 a_old = c.a, b_old = c.b;
     if (!alternate(c0, c1, scale, 1, c)) return false;
     if ((c.a - a_old).norm() + (c.b - b_old).norm() <= 1e-9 * scale) {
@@ -353,9 +351,9 @@ PairContact metaball_pair_contact(const CoreView& c0, double rs0, const CoreView
     c.iterations = 0;
     const bool ok = polish_safeguarded(c0, c1, scale, o, c);
     iterations += c.iterations;
-    if (ok && (c.core_gap <= estimate.core_gap + 1e-9 * scale ||
-               (estimate.core_gap < 0.0 &&
-                std::abs(c.core_gap - estimate.core_gap) <= 0.25 * scale))) {
+    if (ok &&
+        (c.core_gap <= estimate.core_gap + 1e-9 * scale ||
+         (estimate.core_gap < 0.0 && std::abs(c.core_gap - estimate.core_gap) <= 0.25 * scale))) {
       if (!have_best || c.core_gap < best.core_gap) {
         best = c;
         have_best = true;

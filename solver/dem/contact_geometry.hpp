@@ -35,7 +35,7 @@ enum class ContactStatus { kConverged = 0, kFallback = 1, kApproximate = 2, kFai
 struct ContactSolverOptions {
   int max_saddle_iterations = 40;
   int max_polish_iterations = 100;
-  double tolerance = 1e-11;  // relative to the core length scale
+  double tolerance = 1e-10;  // residuals, relative to the core length scale
   double c_tol = 1e-8;       // Eq. 6: f0 + f1 must stay above this
   bool polish = true;        // stage 3 (exact closest points)
   int seeds = 8;             // cold starts from this many closest control-point pairs
@@ -50,10 +50,10 @@ struct PairGuess {
 
 struct PairContact {
   ContactStatus status = ContactStatus::kFailed;
-  double overlap = 0.0;           // delta; negative = gap between the dilated surfaces
-  double core_gap = 0.0;          // signed distance between the cores
-  Vec3 normal = Vec3::UnitX();    // unit, from body 0 towards body 1
-  Vec3 point = Vec3::Zero();      // x_cp
+  double overlap = 0.0;                     // delta; negative = gap between the dilated surfaces
+  double core_gap = 0.0;                    // signed distance between the cores
+  Vec3 normal = Vec3::UnitX();              // unit, from body 0 towards body 1
+  Vec3 point = Vec3::Zero();                // x_cp
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // closest core points (world)
   double lambda = 0.0, mu = 0.0;
   int iterations = 0;  // Newton iterations of all stages
@@ -74,9 +74,9 @@ PairContact metaball_pair_estimate(const CoreView& c0, double rs0, const CoreVie
 
 struct PlaneContact {
   ContactStatus status = ContactStatus::kFailed;
-  double overlap = 0.0;         // delta = R_s - distance of the core from the plane
-  Vec3 normal = Vec3::UnitZ();  // the plane normal (from the wall into the domain)
-  Vec3 point = Vec3::Zero();    // x_cp (Eq. 11)
+  double overlap = 0.0;            // delta = R_s - distance of the core from the plane
+  Vec3 normal = Vec3::UnitZ();     // the plane normal (from the wall into the domain)
+  Vec3 point = Vec3::Zero();       // x_cp (Eq. 11)
   Vec3 core_point = Vec3::Zero();  // x_cm (world)
   int iterations = 0;
 };

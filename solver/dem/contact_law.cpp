@@ -67,9 +67,9 @@ ContactResult contact_force(const PairLaw& law, const ContactKinematics& k, Vec3
   if (law.rolling_friction > 0.0) {
     const double w = k.relative_angular_velocity.norm();
     if (w > 0.0)
-      out.rolling_torque = -(law.rolling_friction * k.effective_radius *
-                             std::max(out.normal_force, 0.0) / w) *
-                           k.relative_angular_velocity;
+      out.rolling_torque =
+          -(law.rolling_friction * k.effective_radius * std::max(out.normal_force, 0.0) / w) *
+          k.relative_angular_velocity;
   }
   return out;
 }

@@ -19,12 +19,12 @@
 namespace rwmi::dem {
 
 struct Material {
-  double density = 2650.0;            // [kg/m^3]
-  double normal_stiffness = 1e4;      // k_n [N/m]
+  double density = 2650.0;                        // [kg/m^3]
+  double normal_stiffness = 1e4;                  // k_n [N/m]
   double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n
-  double restitution = 0.5;           // e in (0, 1]
-  double friction = 0.5;              // mu_s >= 0
-  double rolling_friction = 0.0;      // mu_r >= 0 (dimensionless)
+  double restitution = 0.5;                       // e in (0, 1]
+  double friction = 0.5;                          // mu_s >= 0
+  double rolling_friction = 0.0;                  // mu_r >= 0 (dimensionless)
 };
 
 // Throws rwmi::InputError naming key_prefix + ".<field>" for out-of-range values.
@@ -43,13 +43,13 @@ double restitution_from_damping_ratio(double zeta);
 PairLaw combine(const Material& a, const Material& b);
 
 struct ContactKinematics {
-  Vec3 normal = Vec3::UnitZ();       // from body 0 to body 1
-  double overlap = 0.0;              // delta > 0
-  Vec3 relative_velocity = Vec3::Zero();  // of body 1 w.r.t. body 0 at the contact point
+  Vec3 normal = Vec3::UnitZ();                    // from body 0 to body 1
+  double overlap = 0.0;                           // delta > 0
+  Vec3 relative_velocity = Vec3::Zero();          // of body 1 w.r.t. body 0 at the contact point
   Vec3 relative_angular_velocity = Vec3::Zero();  // omega_1 - omega_0 (world)
-  double effective_mass = 1.0;       // m0 m1 / (m0 + m1)
-  double effective_radius = 1.0;     // for rolling resistance
-  double dt = 0.0;                   // time step (tangential spring increment)
+  double effective_mass = 1.0;                    // m0 m1 / (m0 + m1)
+  double effective_radius = 1.0;                  // for rolling resistance
+  double dt = 0.0;                                // time step (tangential spring increment)
 };
 
 struct ContactResult {

@@ -5,7 +5,9 @@
 
 namespace rwmi::dem {
 
-double ContactShape::equivalent_radius() const { return std::cbrt(3.0 * volume / (4.0 * M_PI)); }
+double ContactShape::equivalent_radius() const {
+  return std::cbrt(3.0 * volume / (4.0 * M_PI));
+}
 
 double ContactShape::core_scale() const {
   double r = 0.0;

@@ -20,7 +20,7 @@ struct ContactShape {
   double dilation = 0.0;        // R_s [m]
   double volume = 0.0;          // particle volume [m^3]
   Vec3 inertia_per_density = Vec3::Zero();  // principal moments / density [m^5]
-  double bounding_radius = 0.0;  // of the dilated particle, about the origin [m]
+  double bounding_radius = 0.0;             // of the dilated particle, about the origin [m]
   // Pose of the shape file's frame inside the principal frame: x_principal = R x_shape + t.
   Eigen::Quaterniond shape_to_principal = Eigen::Quaterniond::Identity();
   Vec3 shape_origin_in_principal = Vec3::Zero();

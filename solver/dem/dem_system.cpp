@@ -11,8 +11,7 @@
 
 namespace rwmi::dem {
 
-void DemConfig::validate(const RigidBodies& bodies,
-                         const std::vector<ContactShape>& shapes) const {
+void DemConfig::validate(const RigidBodies& bodies, const std::vector<ContactShape>& shapes) const {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw InputError("numerics.dem_dt", format_number(dt), "> 0 s");
   if (!(safety > 0.0) || safety > 1.0)
@@ -34,9 +33,9 @@ void DemConfig::validate(const RigidBodies& bodies,
     if (!(domain.hi[a] > domain.lo[a]))
       throw InputError("domain.size", format_number(domain.hi[a] - domain.lo[a]), "> 0 m");
     if (domain.periodic[a] && domain.hi[a] - domain.lo[a] < 4.0 * r_max)
-      throw InputError("domain.periodic", format_number(domain.hi[a] - domain.lo[a]),
-                       "a periodic length >= 2 particle diameters (" +
-                           format_number(4.0 * r_max) + " m)");
+      throw InputError(
+          "domain.periodic", format_number(domain.hi[a] - domain.lo[a]),
+          "a periodic length >= 2 particle diameters (" + format_number(4.0 * r_max) + " m)");
   }
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (bodies.shape[i] < 0 || bodies.shape[i] >= static_cast<int>(shapes.size()))
@@ -53,8 +52,8 @@ void DemConfig::validate(const RigidBodies& bodies,
     if (dt > safety * critical)
       throw InputError("numerics.dem_dt", format_number(dt),
                        "(0, " + format_number(safety * critical) + "] s = numerics.dem_safety " +
-                           format_number(safety) + " x critical step " +
-                           format_number(critical) + " s from k_n and the smallest mass");
+                           format_number(safety) + " x critical step " + format_number(critical) +
+                           " s from k_n and the smallest mass");
   }
 }
 
@@ -191,6 +190,17 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
     out.status = ContactStatus::kConverged;
     return out;
   }
+  if (h.has_guess && h.clearance > 0.0) {
+    const double closing = (bodies_.velocity[j] - bodies_.velocity[i]).norm() +
+                           bodies_.angular_velocity[i].norm() * s0.bounding_radius +
+                           bodies_.angular_velocity[j].norm() * s1.bounding_radius;
+    h.clearance -= config_.dt * closing;
+    if (h.clearance > 0.0) {
+      out.status = ContactStatus::kConverged;
+      return out;  // cannot touch yet: keep the guess, skip the narrow phase
+    }
+  }
+  out.solved = true;
   PairGuess guess;
   if (h.has_guess) {
     guess.valid = true;
@@ -214,6 +224,7 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
   h.b_body = rotation_[j].transpose() * (c.b - xj);
   h.lambda = c.lambda;
   h.mu = c.mu;
+  h.clearance = -c.overlap;
   if (c.overlap <= 0.0) {
     h.spring.setZero();
     return out;
@@ -260,11 +271,12 @@ void DemSystem::pair_forces() {
   history_.swap(new_history_);
   outputs_.resize(np);
   for_each_body(static_cast<index_t>(np),
-                 [&](index_t p) { outputs_[p] = solve_pair(pairs_[p], history_[p]); });
+                [&](index_t p) { outputs_[p] = solve_pair(pairs_[p], history_[p]); });
   stats_.candidate_pairs = np;
   for (std::size_t p = 0; p < np; ++p) {  // serial, in pair order: deterministic sums
     const PairOutput& o = outputs_[p];
     stats_.iterations += o.iterations;
+    stats_.solved += o.solved;
     stats_.fallbacks += o.status == ContactStatus::kFallback;
     stats_.approximate += o.status == ContactStatus::kApproximate;
     stats_.failed += o.status == ContactStatus::kFailed;
@@ -300,9 +312,9 @@ void DemSystem::wall_forces() {
         continue;
       }
       const Vec3 warm = xi + rotation_[i] * h.core_point_body;
-      const PlaneContact pc =
-          metaball_plane_contact(c, s.dilation, wall.point, wall.normal, shape_scale_[bodies_.shape[i]],
-                                 h.has_guess ? &warm : nullptr, config_.solver);
+      const PlaneContact pc = metaball_plane_contact(c, s.dilation, wall.point, wall.normal,
+                                                     shape_scale_[bodies_.shape[i]],
+                                                     h.has_guess ? &warm : nullptr, config_.solver);
       out.status = pc.status;
       out.iterations = pc.iterations;
       if (pc.status == ContactStatus::kFailed) {

@@ -22,9 +22,9 @@
 namespace rwmi::dem {
 
 struct DemConfig {
-  double dt = 1e-5;      // numerics.dem_dt [s]
-  double safety = 0.2;   // numerics.dem_safety: dt must be <= safety * critical step
-  Domain domain;         // bounds (cell list) and periodic axes
+  double dt = 1e-5;     // numerics.dem_dt [s]
+  double safety = 0.2;  // numerics.dem_safety: dt must be <= safety * critical step
+  Domain domain;        // bounds (cell list) and periodic axes
   BodyForces body_forces;
   std::vector<Material> materials{Material{}};
   std::vector<PlaneWall> walls;
@@ -40,12 +40,13 @@ struct ContactStats {
   std::size_t candidate_pairs = 0;  // from the broad phase
   std::size_t contacts = 0;         // touching pairs + wall contacts
   std::size_t wall_contacts = 0;
-  std::size_t fallbacks = 0;        // solved after the warm start failed
-  std::size_t approximate = 0;      // polish failed, Eq. 8 estimate used
-  std::size_t failed = 0;           // no estimate at all (treated as no contact)
-  std::size_t iterations = 0;       // Newton iterations, all pairs
-  double max_overlap_ratio = 0.0;   // max delta / R_s over contacts
-  double contact_energy = 0.0;      // elastic energy in normal and tangential springs [J]
+  std::size_t fallbacks = 0;       // solved after the warm start failed
+  std::size_t approximate = 0;     // polish failed, Eq. 8 estimate used
+  std::size_t failed = 0;          // no estimate at all (treated as no contact)
+  std::size_t solved = 0;          // pairs whose narrow phase ran this step (others: clear)
+  std::size_t iterations = 0;      // Newton iterations, all pairs
+  double max_overlap_ratio = 0.0;  // max delta / R_s over contacts
+  double contact_energy = 0.0;     // elastic energy in normal and tangential springs [J]
 };
 
 class DemSystem {
@@ -59,9 +60,9 @@ class DemSystem {
                            const Vec3& velocity = Vec3::Zero(),
                            const Vec3& angular_velocity_world = Vec3::Zero());
 
-  void step();                  // one DEM step of config().dt
-  void advance(int steps);      // several steps
-  void compute_forces();        // forces and torques at the current state
+  void step();              // one DEM step of config().dt
+  void advance(int steps);  // several steps
+  void compute_forces();    // forces and torques at the current state
 
   double time() const { return time_; }
   long step_count() const { return steps_; }
@@ -83,6 +84,10 @@ class DemSystem {
     Vec3 spring = Vec3::Zero();
     Vec3 a_body = Vec3::Zero(), b_body = Vec3::Zero();  // closest core points, body frames
     double lambda = 0.0, mu = 0.0;
+    // Separation of the dilated surfaces at the last solve minus the most the pair can have
+    // closed since (dt times |v_i - v_j| + |w_i| R_i + |w_j| R_j per step, R = bounding
+    // radius): while positive the pair cannot touch and is not solved.
+    double clearance = 0.0;
     bool has_guess = false;
   };
   struct WallHistory {
@@ -97,6 +102,7 @@ class DemSystem {
     bool touching = false;
     double overlap_ratio = 0.0, energy = 0.0;
     int iterations = 0;
+    bool solved = false;
   };
 
   void pose_cores();

@@ -7,11 +7,11 @@
 namespace rwmi::dem {
 
 struct PrescribedAcceleration {
-  double amplitude = 0.0;         // A [m/s^2]
-  double period = 1.0;            // T [s]
-  double phase = 0.0;             // [rad]
-  Vec3 direction = Vec3::UnitX(); // d (normalised on use)
-  Vec3 at(double t) const;        // Eq. 37
+  double amplitude = 0.0;          // A [m/s^2]
+  double period = 1.0;             // T [s]
+  double phase = 0.0;              // [rad]
+  Vec3 direction = Vec3::UnitX();  // d (normalised on use)
+  Vec3 at(double t) const;         // Eq. 37
 };
 
 struct BodyForces {

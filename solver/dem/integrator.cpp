@@ -23,8 +23,7 @@ void drift(RigidBodies& b, double dt) {
   });
 }
 
-void rotate_about_principal_axis(Quat& q, Vec3& omega, const Vec3& inertia, int axis,
-                                 double h) {
+void rotate_about_principal_axis(Quat& q, Vec3& omega, const Vec3& inertia, int axis, double h) {
   const double phi = h * omega[axis];  // = h L_k / I_k
   if (phi == 0.0) return;
   const Vec3 e = Vec3::Unit(axis);

@@ -90,7 +90,9 @@ RayMoments integrate_ray(const Metaball& m, const Vec3& o, const Vec3& u, double
 
 }  // namespace
 
-double MassProperties::equivalent_radius() const { return std::cbrt(3.0 * volume / (4.0 * kPi)); }
+double MassProperties::equivalent_radius() const {
+  return std::cbrt(3.0 * volume / (4.0 * kPi));
+}
 
 MassProperties compute_mass_properties(const Metaball& shape, double density,
                                        const MassIntegrationOptions& options) {

@@ -18,20 +18,20 @@
 namespace rwmi {
 
 struct MassIntegrationOptions {
-  int polar = 64;             // Gauss–Legendre nodes in cos θ
-  int azimuth = 128;          // uniform nodes in φ
-  int radial_samples = 192;   // samples per ray used to find sign changes of f − 1
+  int polar = 64;            // Gauss–Legendre nodes in cos θ
+  int azimuth = 128;         // uniform nodes in φ
+  int radial_samples = 192;  // samples per ray used to find sign changes of f − 1
 };
 
 struct MassProperties {
   double density = 1.0;
   double volume = 0.0;
   double mass = 0.0;
-  Vec3 centroid = Vec3::Zero();          // body frame
-  Mat3 inertia = Mat3::Zero();           // about the centroid, body axes, mass-weighted
-  Vec3 principal_moments = Vec3::Zero(); // ascending
+  Vec3 centroid = Vec3::Zero();            // body frame
+  Mat3 inertia = Mat3::Zero();             // about the centroid, body axes, mass-weighted
+  Vec3 principal_moments = Vec3::Zero();   // ascending
   Mat3 principal_axes = Mat3::Identity();  // columns, right-handed: inertia = A diag(I) Aᵀ
-  double equivalent_radius() const;      // radius of the sphere with the same volume
+  double equivalent_radius() const;        // radius of the sphere with the same volume
 };
 
 MassProperties compute_mass_properties(const Metaball& shape, double density = 1.0,

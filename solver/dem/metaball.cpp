@@ -73,7 +73,9 @@ std::vector<Vec3> Metaball::centres() const {
   return out;
 }
 
-std::vector<double> Metaball::weights() const { return {k_.begin(), k_.begin() + count_}; }
+std::vector<double> Metaball::weights() const {
+  return {k_.begin(), k_.begin() + count_};
+}
 
 void Metaball::compute_bounds() {
   const std::vector<double> w = weights();
@@ -126,8 +128,8 @@ ValueGradient Metaball::value_gradient(const Vec3& p) const {
     for (std::size_t l = 0; l < kMetaballLanes; ++l) {
       const double dx = px - x[b + l], dy = py - y[b + l], dz = pz - z[b + l];
       const double inv_r2 = 1.0 / (dx * dx + dy * dy + dz * dz);
-      const double term = k[b + l] * inv_r2;            // Eq. 3 term
-      const double slope = -2.0 * term * inv_r2;        // Eq. 17: −2k/r⁴
+      const double term = k[b + l] * inv_r2;      // Eq. 3 term
+      const double slope = -2.0 * term * inv_r2;  // Eq. 17: −2k/r⁴
       af[l] += term;
       ax[l] += slope * dx;
       ay[l] += slope * dy;
@@ -142,7 +144,9 @@ ValueGradient Metaball::value_gradient(const Vec3& p) const {
   return out;
 }
 
-Vec3 Metaball::gradient(const Vec3& p) const { return value_gradient(p).gradient; }
+Vec3 Metaball::gradient(const Vec3& p) const {
+  return value_gradient(p).gradient;
+}
 
 Mat3 Metaball::hessian(const Vec3& p) const {
   Mat3 h = Mat3::Zero();

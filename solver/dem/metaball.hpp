@@ -35,11 +35,11 @@ struct ValueGradient {
 
 // Result of a segment–surface crossing search on the segment a + t (b − a), t ∈ [0, 1].
 struct SurfaceCrossing {
-  bool found = false;      // true when |f(point) − 1| < tol was reached
-  double t = 0.0;          // segment parameter of `point`
+  bool found = false;  // true when |f(point) − 1| < tol was reached
+  double t = 0.0;      // segment parameter of `point`
   Vec3 point = Vec3::Zero();
-  double value = 0.0;      // f(point)
-  int iterations = 0;      // function evaluations spent in the search (bisection or Newton)
+  double value = 0.0;  // f(point)
+  int iterations = 0;  // function evaluations spent in the search (bisection or Newton)
 };
 
 // Result of projecting a point onto the surface f = 1.
@@ -109,8 +109,8 @@ class Metaball {
 
   // Projection onto f = 1 by x ← x + (1 − f) ∇f / |∇f|² (Newton on f along its gradient),
   // each step limited to max_step (default: bounding radius / 4) so far-away starts stay safe.
-  SurfaceProjection project_to_surface(const Vec3& x, double tol = 1e-10,
-                                       int max_iterations = 100, double max_step = 0.0) const;
+  SurfaceProjection project_to_surface(const Vec3& x, double tol = 1e-10, int max_iterations = 100,
+                                       double max_step = 0.0) const;
 
   // New shapes. scaled(s): x_i → s x_i, k_i → s² k_i (the surface scales by s).
   // transformed(p): control points mapped by pose p (x_i → p.to_world(x_i)).

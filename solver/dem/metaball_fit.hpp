@@ -33,13 +33,13 @@ struct FitOptions {
   std::vector<Vec3> inside_points;
   std::vector<Vec3> outside_points;
   int max_iterations = 60;
-  bool fit_positions = true;   // false: weights only (LM over log k)
+  bool fit_positions = true;             // false: weights only (LM over log k)
   double stop_relative_decrease = 1e-7;  // stop when the cost decreases less than this
 };
 
 struct FitReport {
-  double rms = 0.0;       // rms of r_j after the fit
-  double max_abs = 0.0;   // max |r_j|
+  double rms = 0.0;      // rms of r_j after the fit
+  double max_abs = 0.0;  // max |r_j|
   int iterations = 0;
 };
 

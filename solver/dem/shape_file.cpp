@@ -37,9 +37,11 @@ ShapeFile parse_shape_json(const nlohmann::json& j, const std::string& key) {
     throw InputError(key + ".version", j["version"].dump(), "1");
   ShapeFile out;
   if (j.contains("name")) out.name = string_at(j["name"], key + ".name");
-  if (j.contains("description")) out.description = string_at(j["description"], key + ".description");
+  if (j.contains("description"))
+    out.description = string_at(j["description"], key + ".description");
   if (j.contains("source")) out.source = string_at(j["source"], key + ".source");
-  if (j.contains("length_unit")) out.length_unit = string_at(j["length_unit"], key + ".length_unit");
+  if (j.contains("length_unit"))
+    out.length_unit = string_at(j["length_unit"], key + ".length_unit");
   if (!j.contains("points") || !j["points"].is_array())
     throw InputError(key + ".points", j.contains("points") ? j["points"].dump() : "(missing)",
                      "an array of [x, y, z] control points");

@@ -38,7 +38,8 @@ SpheroMetaball make_sphero_metaball(const Metaball& target, double dilation_radi
     offset.push_back(s.point - dilation_radius * s.normal);
   // Start: the target's skeleton with weights shrunk like a sphere's, (√k − R_s)².
   std::vector<double> k0 = target.weights();
-  for (double& k : k0) k = std::pow(std::max(std::sqrt(k) - dilation_radius, 0.1 * std::sqrt(k)), 2);
+  for (double& k : k0)
+    k = std::pow(std::max(std::sqrt(k) - dilation_radius, 0.1 * std::sqrt(k)), 2);
   Metaball core(target.centres(), k0);
   core = fit_weights_nnls(core, offset);
   FitOptions opt;

@@ -7,8 +7,8 @@
 #include <vtkPolyData.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -160,10 +160,9 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
   std::vector<Vec3> surface, normals;
   for (int s = 0; s < options.surface_samples; ++s) {
     const double pick = u01(gen) * area;
-    const std::size_t i =
-        std::min<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), pick) -
-                                  cumulative.begin(),
-                              tris.size() - 1);
+    const std::size_t i = std::min<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
+        tris.size() - 1);
     double r1 = u01(gen), r2 = u01(gen);
     if (r1 + r2 > 1.0) r1 = 1.0 - r1, r2 = 1.0 - r2;
     surface.push_back(tris[i].a + r1 * (tris[i].b - tris[i].a) + r2 * (tris[i].c - tris[i].a));
@@ -180,7 +179,6 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
         double p[3] = {x, y, z};
         if (distance->EvaluateFunction(p) < -0.5 * h) interior.emplace_back(x, y, z);
       }
-  std::fprintf(stderr, "interior %zu volume %g (expect %g)\n", interior.size(), interior.size()*h*h*h, kPi/6);
   if (static_cast<int>(interior.size()) < options.control_points)
     throw InputError("points", std::to_string(options.control_points),
                      "at most " + std::to_string(interior.size()) + " for this mesh resolution");
@@ -198,13 +196,12 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
   // 3. Refinement: weights (NNLS), then positions and weights (LM).
   // Overlapping balls add up: shrink all weights by one factor so the volume matches (π/6).
   shape = match_volume(shape, kPi / 6.0, 1e-3, 1.0);
-  std::fprintf(stderr, "after scale n=%zu vol=%g\n", shape.size(), compute_mass_properties(shape).volume);
   FitOptions fit;
   fit.max_iterations = options.iterations;
-  // Constraints: a subset of the interior grid must stay inside; grid points (spacing 5% of
+  // Constraints: the interior grid must stay inside (no voids); grid points (spacing 5% of
   // D_eq) of a box 60% larger than the mesh's that are farther than 2% of D_eq from it must
   // stay outside.
-  for (std::size_t p = 0; p < interior.size(); p += 4) fit.inside_points.push_back(interior[p]);
+  fit.inside_points = interior;
   // ... and points 3% of D_eq off the surface on either side (where the mesh is thicker).
   for (std::size_t p = 0; p < surface.size(); p += 2) {
     for (double off : {0.03, -0.03}) {
@@ -219,7 +216,8 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
     const Vec3 lo(b[0], b[2], b[4]), hi(b[1], b[3], b[5]);
     const Vec3 c = 0.5 * (lo + hi), half = 0.8 * (hi - lo);
     const double spacing = 0.05;
-    const int ni = static_cast<int>(2 * half.x() / spacing), nj = static_cast<int>(2 * half.y() / spacing),
+    const int ni = static_cast<int>(2 * half.x() / spacing),
+              nj = static_cast<int>(2 * half.y() / spacing),
               nk = static_cast<int>(2 * half.z() / spacing);
     for (int k = 0; k <= nk; ++k)
       for (int j = 0; j <= nj; ++j)
@@ -229,8 +227,31 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
           if (distance->EvaluateFunction(p) > 0.02) fit.outside_points.push_back(x);
         }
   }
-  const FitReport rep = fit_metaball(shape, surface, fit);
-  std::fprintf(stderr, "after lm rms=%g max=%g it=%d vol=%g\n", rep.rms, rep.max_abs, rep.iterations, compute_mass_properties(shape).volume);
+  fit_metaball(shape, surface, fit);
+  // Detached islands: a control point whose straight path to its nearest neighbour leaves the
+  // solid carries a separate blob; drop such points and refit briefly.
+  {
+    std::vector<Vec3> keep_c;
+    std::vector<double> keep_k;
+    for (std::size_t i = 0; i < shape.size(); ++i) {
+      std::size_t nearest = i;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < shape.size(); ++j)
+        if (j != i && (shape.centre(j) - shape.centre(i)).norm() < best)
+          best = (shape.centre(j) - shape.centre(i)).norm(), nearest = j;
+      bool connected = true;
+      for (int q = 1; q < 20 && nearest != i; ++q)
+        connected =
+            connected &&
+            shape.inside(shape.centre(i) + (q / 20.0) * (shape.centre(nearest) - shape.centre(i)));
+      if (connected) keep_c.push_back(shape.centre(i)), keep_k.push_back(shape.weight(i));
+    }
+    if (!keep_c.empty() && keep_c.size() < shape.size()) {
+      shape = Metaball(keep_c, keep_k);
+      fit.max_iterations = 20;
+      fit_metaball(shape, surface, fit);
+    }
+  }
   // Final volume correction (a common weight factor within ±20%).
   shape = match_volume(shape, kPi / 6.0, 0.8, 1.2);
   // Errors, both ways, in units of the equivalent diameter (= 1 here).

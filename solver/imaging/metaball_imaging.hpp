@@ -31,7 +31,7 @@ struct ImagingOptions {
 };
 
 struct ImagingResult {
-  Metaball shape;          // in the mesh's frame and length unit
+  Metaball shape;                    // in the mesh's frame and length unit
   double equivalent_diameter = 0.0;  // of the mesh (volume-equivalent)
   double mesh_volume = 0.0;
   double shape_volume = 0.0;

@@ -36,7 +36,8 @@ vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
   values->SetNumberOfTuples(total);
   double* v = values->GetPointer(0);
   for_each_index(total, [&](index_t id) {
-    const index_t i = id % n[0], j = (id / n[0]) % n[1], k = id / (static_cast<index_t>(n[0]) * n[1]);
+    const index_t i = id % n[0], j = (id / n[0]) % n[1],
+                  k = id / (static_cast<index_t>(n[0]) * n[1]);
     // f is capped so that points at a control point do not give inf into the contouring.
     v[id] = std::min(shape.value(lo + h * Vec3(i, j, k)), 1e6);
   });
@@ -122,7 +123,8 @@ MeshTopology mesh_topology(vtkPolyData* mesh) {
     if (e.second == 1) ++t.boundary_edges;
     if (e.second > 2) ++t.non_manifold_edges;
   }
-  t.euler_characteristic = mesh->GetNumberOfPoints() - static_cast<long>(edges.size()) + t.triangles;
+  t.euler_characteristic =
+      mesh->GetNumberOfPoints() - static_cast<long>(edges.size()) + t.triangles;
   return t;
 }
 
@@ -156,9 +158,8 @@ double mesh_area(vtkPolyData* mesh) {
 }
 
 double mesh_volume(vtkPolyData* mesh) {
-  return sum_over_triangles(mesh, [](const Vec3& a, const Vec3& b, const Vec3& c) {
-    return a.dot(b.cross(c)) / 6.0;
-  });
+  return sum_over_triangles(
+      mesh, [](const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)) / 6.0; });
 }
 
 }  // namespace rwmi

@@ -16,7 +16,7 @@ class vtkPolyData;
 namespace rwmi {
 
 struct SurfaceMeshOptions {
-  int cells_per_axis = 64;     // samples across the longest AABB side
+  int cells_per_axis = 64;  // samples across the longest AABB side
   bool project_vertices = true;
 };
 
@@ -28,8 +28,8 @@ vtkSmartPointer<vtkPolyData> posed_mesh(vtkPolyData* body_mesh, const Pose& pose
 
 struct MeshTopology {
   long triangles = 0;
-  long boundary_edges = 0;      // edges used by one triangle (0 for a closed mesh)
-  long non_manifold_edges = 0;  // edges used by more than two triangles
+  long boundary_edges = 0;        // edges used by one triangle (0 for a closed mesh)
+  long non_manifold_edges = 0;    // edges used by more than two triangles
   long euler_characteristic = 0;  // V − E + F (2 per closed genus-0 component)
   bool closed_manifold() const { return boundary_edges == 0 && non_manifold_edges == 0; }
 };

@@ -72,17 +72,19 @@ Silhouette projected_silhouette(const Metaball& shape, const Vec3& direction, in
     for (int i = 0; i < grid; ++i) {
       // Corners counter-clockwise; edge e goes corner e -> corner e+1.
       const std::array<double, 4> v = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
-      const std::array<Eigen::Vector2d, 4> p = {
-          Eigen::Vector2d(i, j), Eigen::Vector2d(i + 1, j), Eigen::Vector2d(i + 1, j + 1),
-          Eigen::Vector2d(i, j + 1)};
+      const std::array<Eigen::Vector2d, 4> p = {Eigen::Vector2d(i, j), Eigen::Vector2d(i + 1, j),
+                                                Eigen::Vector2d(i + 1, j + 1),
+                                                Eigen::Vector2d(i, j + 1)};
       std::vector<Eigen::Vector2d> exits, entries;
       std::vector<int> exit_edge, entry_edge;
       for (int e = 0; e < 4; ++e) {
         const double a = v[e], b = v[(e + 1) % 4];
         if ((a > 0.0) == (b > 0.0)) continue;
         const Eigen::Vector2d x = p[e] + (a / (a - b)) * (p[(e + 1) % 4] - p[e]);
-        if (a > 0.0) exits.push_back(x), exit_edge.push_back(e);
-        else entries.push_back(x), entry_edge.push_back(e);
+        if (a > 0.0)
+          exits.push_back(x), exit_edge.push_back(e);
+        else
+          entries.push_back(x), entry_edge.push_back(e);
       }
       if (exits.empty()) continue;
       // Pair each exit with its entry so that the inside lies on the left of exit -> entry.
@@ -141,23 +143,24 @@ ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOp
   }
   std::vector<int> order(static_cast<std::size_t>(nd));
   for (int i = 0; i < nd; ++i) order[i] = i;
-  std::partial_sort(order.begin(), order.begin() + std::min(3, nd), order.end(),
+  std::partial_sort(order.begin(), order.begin() + std::min(options.starts, nd), order.end(),
                     [&](int a, int b) { return coarse[a] > coarse[b]; });
   double best_area = -1.0;
   Vec3 best_dir = dirs[order[0]];
-  for (int start = 0; start < std::min(3, nd); ++start) {
+  for (int start = 0; start < std::min(options.starts, nd); ++start) {
     const Vec3 d0 = dirs[order[start]];
     double theta = std::acos(std::clamp(d0.z(), -1.0, 1.0)), phi = std::atan2(d0.y(), d0.x());
     double area = projected_silhouette(shape, d0, options.fine_grid).area;
-    for (double step = 0.15; step > 2e-3; step *= 0.5) {
+    for (double step = 0.12; step > 3e-3; step *= 0.5) {
       bool moved = true;
       while (moved) {
         moved = false;
-        const double cand[4][2] = {{theta + step, phi}, {theta - step, phi},
-                                   {theta, phi + step}, {theta, phi - step}};
+        const double cand[4][2] = {
+            {theta + step, phi}, {theta - step, phi}, {theta, phi + step}, {theta, phi - step}};
         for (const auto& c : cand) {
           const double a =
-              projected_silhouette(shape, direction_from_angles(c[0], c[1]), options.fine_grid).area;
+              projected_silhouette(shape, direction_from_angles(c[0], c[1]), options.fine_grid)
+                  .area;
           if (a > area * (1.0 + 1e-12)) {
             area = a;
             theta = c[0];

@@ -16,10 +16,11 @@
 namespace rwmi {
 
 struct ShapeFeatureOptions {
-  int mesh_cells = 96;          // surface mesh resolution (area, axis extents)
-  int coarse_directions = 160;  // hemisphere directions of the first A_m search
-  int coarse_grid = 40;         // silhouette grid cells per side, coarse search
-  int fine_grid = 128;          // silhouette grid cells per side, refinement and final value
+  int mesh_cells = 80;          // surface mesh resolution (area, axis extents)
+  int coarse_directions = 100;  // hemisphere directions of the first A_m search
+  int coarse_grid = 32;         // silhouette grid cells per side, coarse search
+  int fine_grid = 96;           // silhouette grid cells per side, refinement and final value
+  int starts = 2;               // best coarse directions refined by pattern search
 };
 
 struct Silhouette {
@@ -30,9 +31,9 @@ struct Silhouette {
 struct ShapeFeatures {
   double volume = 0.0;
   double surface_area = 0.0;
-  double nominal_diameter = 0.0;     // D_n
-  double max_projected_area = 0.0;   // A_m
-  double projected_perimeter = 0.0;  // P_p of the maximum projection
+  double nominal_diameter = 0.0;             // D_n
+  double max_projected_area = 0.0;           // A_m
+  double projected_perimeter = 0.0;          // P_p of the maximum projection
   double surface_equivalent_diameter = 0.0;  // D_s
   double sphericity = 0.0;
   double circularity = 0.0;
@@ -46,6 +47,7 @@ struct ShapeFeatures {
 // sphere.
 Silhouette projected_silhouette(const Metaball& shape, const Vec3& direction, int grid);
 
-ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOptions& options = {});
+ShapeFeatures compute_shape_features(const Metaball& shape,
+                                     const ShapeFeatureOptions& options = {});
 
 }  // namespace rwmi

@@ -46,7 +46,6 @@ class LatticeSolver final : public LbmSolver {
   index_t neighbour(index_t n, int dx, int dy, int dz) const;
   bool crosses_wall(index_t n, int dir) const;  // n + e_dir outside a non-periodic face
   T post_collision(View v, int j, index_t y) const;
-  T* incoming(View v, int i, index_t x);
   void rebuild_links();
   void apply_links(View v);
   template <class Kernel>

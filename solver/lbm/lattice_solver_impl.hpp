@@ -35,7 +35,20 @@ inline int priority(BoundaryKind k) {
 
 constexpr int kSolidGroup = 6;
 constexpr int kFirstParticleGroup = 7;
-constexpr index_t kLinkBlock = 4096;
+// Below these sizes a step is too short for a parallel region to pay off (on a loaded
+// machine its barrier costs more than the work), so the loops run on the calling thread.
+constexpr index_t kSerialNodes = index_t{1} << 15;
+constexpr index_t kSerialLinks = 8192;
+
+// for_each_chunk over [0, n), or one serial chunk when the work is small.
+template <class Body>
+void chunks(index_t n, bool small, Body&& body) {
+  if (small) {
+    if (n > 0) body(index_t{0}, n);
+  } else {
+    for_each_chunk(n, body, 1);
+  }
+}
 
 }  // namespace detail
 using namespace detail;
@@ -115,8 +128,8 @@ void LatticeSolver<T>::compute_moments(std::vector<double>& rho,
   });
 }
 
-// Post-collision population f_j^*(y) (shifted) and the slot of the incoming f_i(x), right after
-// the kernel of the given view has run.
+// Post-collision population f_j^*(y) (shifted) right after the kernel of the given view has
+// run. The incoming f_i(x) lives at a[opp i][x - e_i] after an AA even kernel, else at a[i][x].
 template <class T>
 T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
   switch (v) {
@@ -127,13 +140,6 @@ T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
     default:
       return b_[j * nodes_ + y];
   }
-}
-
-template <class T>
-T* LatticeSolver<T>::incoming(View v, int i, index_t x) {
-  if (v == View::kAaEven)
-    return &a_[kOpp[i] * nodes_ + neighbour(x, -kE[i][0], -kE[i][1], -kE[i][2])];
-  return &a_[i * nodes_ + x];
 }
 
 // ---------------------------------------------------------------- links
@@ -232,49 +238,60 @@ void LatticeSolver<T>::apply_links(View v) {
   const T half_force[3] = {T(0.5) * params_.force[0], T(0.5) * params_.force[1],
                            T(0.5) * params_.force[2]};
   // Gather: every rule reads post-collision values only, so all reads precede all writes.
-  for_each_index(count, [&](index_t l) {
-    const Link& k = links_[l];
-    const int d = k.dir, o = kOpp[d];
-    const T w = T(kW[d]);
-    const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
-    const T moving = T(6) * w * eu_w;
-    const T fd = post_collision(v, d, k.node);
-    T in;
-    switch (k.rule) {
-      case LinkRule::kBounceBack:
-        in = fd - moving;
-        break;
-      case LinkRule::kInterpolated:
-        if (k.q < T(0.5) && k.back >= 0)
-          in = T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
-        else if (k.q >= T(0.5))
-          in = (fd + (T(2) * k.q - T(1)) * post_collision(v, o, k.node) - moving) / (T(2) * k.q);
-        else
+  const bool few = count < kSerialLinks;
+  chunks(count, few, [&](index_t l0, index_t l1) {
+    for (index_t l = l0; l < l1; ++l) {
+      const Link& k = links_[l];
+      const int d = k.dir, o = kOpp[d];
+      const T w = T(kW[d]);
+      const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+      const T moving = T(6) * w * eu_w;
+      // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
+      const T fd = v == View::kAaEven  ? a_[o * nodes_ + k.node]
+                   : v == View::kAaOdd ? a_[d * nodes_ + k.partner]
+                                       : b_[d * nodes_ + k.node];
+      T in;
+      switch (k.rule) {
+        case LinkRule::kBounceBack:
           in = fd - moving;
-        break;
-      default: {  // anti-bounce-back with the node's own density-free velocity
-        T rho = 1, j[3] = {0, 0, 0};
-        for (int i = 0; i < kQ; ++i) {
-          const T f = post_collision(v, i, k.node);
-          rho += f;
-          for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+          break;
+        case LinkRule::kInterpolated:
+          if (k.q < T(0.5) && k.back >= 0)
+            in = T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
+          else if (k.q >= T(0.5))
+            in = (fd + (T(2) * k.q - T(1)) * post_collision(v, o, k.node) - moving) / (T(2) * k.q);
+          else
+            in = fd - moving;
+          break;
+        default: {  // anti-bounce-back with the node's own density-free velocity
+          T rho = 1, j[3] = {0, 0, 0};
+          for (int i = 0; i < kQ; ++i) {
+            const T f = post_collision(v, i, k.node);
+            rho += f;
+            for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+          }
+          const T ux = (j[0] - half_force[0]) / rho, uy = (j[1] - half_force[1]) / rho,
+                  uz = (j[2] - half_force[2]) / rho;
+          const T eu = T(kE[d][0]) * ux + T(kE[d][1]) * uy + T(kE[d][2]) * uz;
+          const T u2 = ux * ux + uy * uy + uz * uz;
+          in = -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
         }
-        const T ux = (j[0] - half_force[0]) / rho, uy = (j[1] - half_force[1]) / rho,
-                uz = (j[2] - half_force[2]) / rho;
-        const T eu = T(kE[d][0]) * ux + T(kE[d][1]) * uy + T(kE[d][2]) * uz;
-        const T u2 = ux * ux + uy * uy + uz * uz;
-        in = -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
       }
+      link_values_[l] = in;
+      const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
+      Vec3 dp;
+      for (int a = 0; a < 3; ++a)
+        dp[a] = (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
+      link_momentum_[l] = dp;
     }
-    link_values_[l] = in;
-    const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
-    Vec3 dp;
-    for (int a = 0; a < 3; ++a)
-      dp[a] = (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
-    link_momentum_[l] = dp;
   });
-  for_each_index(count, [&](index_t l) {
-    *incoming(v, kOpp[links_[l].dir], links_[l].node) = link_values_[l];
+  chunks(count, few, [&](index_t l0, index_t l1) {
+    for (index_t l = l0; l < l1; ++l) {
+      const Link& k = links_[l];
+      T* slot = v == View::kAaEven ? &a_[k.dir * nodes_ + k.partner]  // = incoming(v, opp d, x)
+                                   : &a_[kOpp[k.dir] * nodes_ + k.node];
+      *slot = link_values_[l];
+    }
   });
   // Momentum per group, summed in link order (deterministic).
   for (auto& m : wall_momentum_) m.setZero();
@@ -360,34 +377,31 @@ int LatticeSolver<T>::run_aa_even() {
   dispatch([&](auto op, auto sm, auto mk) {
     constexpr Collision kOp = decltype(op)::value;
     constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
-    for_each_chunk(
-        rows,
-        [&](index_t r0, index_t r1) {
-          long bad = 0;
-          index_t first = -1;
-          for (index_t r = r0; r < r1; ++r) {
-            T* row = a + r * nx;
-            const std::uint8_t* __restrict m = solid + r * nx;
-            int row_bad = 0;
-            index_t bad_x = 0;
-            const index_t len = nx;  // a local bound: stores cannot alias it
+    chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
+      long bad = 0;
+      index_t first = -1;
+      for (index_t r = r0; r < r1; ++r) {
+        T* row = a + r * nx;
+        const std::uint8_t* __restrict m = solid + r * nx;
+        int row_bad = 0;
+        index_t bad_x = 0;
+        const index_t len = nx;  // a local bound: stores cannot alias it
 #pragma GCC ivdep
-            for (index_t x = 0; x < len; ++x) {
-              T h[kQ];
+        for (index_t x = 0; x < len; ++x) {
+          T h[kQ];
 #pragma GCC unroll 19
-              for (int q = 0; q < kQ; ++q) h[q] = row[q * stride + x];
-              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-              row_bad += b;
-              bad_x += b * x;  // one failing node: its x; several: their mean
+          for (int q = 0; q < kQ; ++q) h[q] = row[q * stride + x];
+          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+          row_bad += b;
+          bad_x += b * x;  // one failing node: its x; several: their mean
 #pragma GCC unroll 19
-              for (int q = 0; q < kQ; ++q) row[kOpp[q] * stride + x] = h[q];
-            }
-            if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
-            bad += row_bad;
-          }
-          tally.report(bad, first);
-        },
-        1);
+          for (int q = 0; q < kQ; ++q) row[kOpp[q] * stride + x] = h[q];
+        }
+        if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
+        bad += row_bad;
+      }
+      tally.report(bad, first);
+    });
   });
   bad_cell_ = tally.cell;
   return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
@@ -403,55 +417,52 @@ int LatticeSolver<T>::run_aa_odd() {
   dispatch([&](auto op, auto sm, auto mk) {
     constexpr Collision kOp = decltype(op)::value;
     constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
-    for_each_chunk(
-        rows,
-        [&](index_t r0, index_t r1) {
-          long bad = 0;
-          index_t first = -1;
-          for (index_t r = r0; r < r1; ++r) {
-            const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
-            // Row pointers: read a[opp q][x - e_q], write a[q][x + e_q].
-            T* src[kQ];
-            T* dst[kQ];
-            for (int q = 0; q < kQ; ++q) {
-              const index_t rs = wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]);
-              const index_t rd = wrap(j + kE[q][1], n_[1]) + ny * wrap(k + kE[q][2], n_[2]);
-              src[q] = a + kOpp[q] * stride + rs * nx - kE[q][0];
-              dst[q] = a + q * stride + rd * nx + kE[q][0];
-            }
-            const std::uint8_t* __restrict m = solid + r * nx;
-            int row_bad = 0;
-            index_t bad_x = 0;
-            const index_t last = nx - 1;  // a local bound: stores cannot alias it
-                                          // Interior of the row: no x wrap.
+    chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
+      long bad = 0;
+      index_t first = -1;
+      for (index_t r = r0; r < r1; ++r) {
+        const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
+        // Row pointers: read a[opp q][x - e_q], write a[q][x + e_q].
+        T* src[kQ];
+        T* dst[kQ];
+        for (int q = 0; q < kQ; ++q) {
+          const index_t rs = wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]);
+          const index_t rd = wrap(j + kE[q][1], n_[1]) + ny * wrap(k + kE[q][2], n_[2]);
+          src[q] = a + kOpp[q] * stride + rs * nx - kE[q][0];
+          dst[q] = a + q * stride + rd * nx + kE[q][0];
+        }
+        const std::uint8_t* __restrict m = solid + r * nx;
+        int row_bad = 0;
+        index_t bad_x = 0;
+        const index_t last = nx - 1;  // a local bound: stores cannot alias it
+                                      // Interior of the row: no x wrap.
 #pragma GCC ivdep
-            for (index_t x = 1; x < last; ++x) {
-              T h[kQ];
+        for (index_t x = 1; x < last; ++x) {
+          T h[kQ];
 #pragma GCC unroll 19
-              for (int q = 0; q < kQ; ++q) h[q] = src[q][x];
-              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-              row_bad += b;
-              bad_x += b * x;  // one failing node: its x; several: their mean
+          for (int q = 0; q < kQ; ++q) h[q] = src[q][x];
+          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+          row_bad += b;
+          bad_x += b * x;  // one failing node: its x; several: their mean
 #pragma GCC unroll 19
-              for (int q = 0; q < kQ; ++q) dst[q][x] = h[q];
-            }
-            // The two ends of the row wrap in x.
-            auto row_end = [&](int x) {
-              T h[kQ];
-              for (int q = 0; q < kQ; ++q) h[q] = src[q][wrap(x - kE[q][0], n_[0]) + kE[q][0]];
-              const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-              row_bad += b;
-              bad_x += b * x;
-              for (int q = 0; q < kQ; ++q) dst[q][wrap(x + kE[q][0], n_[0]) - kE[q][0]] = h[q];
-            };
-            row_end(0);
-            if (nx > 1) row_end(static_cast<int>(nx - 1));
-            if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
-            bad += row_bad;
-          }
-          tally.report(bad, first);
-        },
-        1);
+          for (int q = 0; q < kQ; ++q) dst[q][x] = h[q];
+        }
+        // The two ends of the row wrap in x.
+        auto row_end = [&](int x) {
+          T h[kQ];
+          for (int q = 0; q < kQ; ++q) h[q] = src[q][wrap(x - kE[q][0], n_[0]) + kE[q][0]];
+          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
+          row_bad += b;
+          bad_x += b * x;
+          for (int q = 0; q < kQ; ++q) dst[q][wrap(x + kE[q][0], n_[0]) - kE[q][0]] = h[q];
+        };
+        row_end(0);
+        if (nx > 1) row_end(static_cast<int>(nx - 1));
+        if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
+        bad += row_bad;
+      }
+      tally.report(bad, first);
+    });
   });
   bad_cell_ = tally.cell;
   return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
@@ -466,26 +477,32 @@ int LatticeSolver<T>::run_reference() {
   dispatch([&](auto op, auto sm, auto mk) {
     constexpr Collision kOp = decltype(op)::value;
     constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
-    for_each_chunk(
-        nodes_,
-        [&](index_t n0, index_t n1) {
-          long bad = 0;
-          index_t first = -1;
-          for (index_t n = n0; n < n1; ++n) {
-            T h[kQ];
-            for (int q = 0; q < kQ; ++q) h[q] = a_[q * stride + n];
-            const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && solid_[n]);
-            for (int q = 0; q < kQ; ++q) b_[q * stride + n] = h[q];
-            if (b && first < 0) first = n;
-            bad += b;
-          }
-          tally.report(bad, first);
-        },
-        1);
+    chunks(nodes_, nodes_ < kSerialNodes, [&](index_t n0, index_t n1) {
+      long bad = 0;
+      index_t first = -1;
+      for (index_t n = n0; n < n1; ++n) {
+        T h[kQ];
+        for (int q = 0; q < kQ; ++q) h[q] = a_[q * stride + n];
+        const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && solid_[n]);
+        for (int q = 0; q < kQ; ++q) b_[q * stride + n] = h[q];
+        if (b && first < 0) first = n;
+        bad += b;
+      }
+      tally.report(bad, first);
+    });
   });
-  for_each_cell(nodes_, [&](index_t n) {
-    for (int q = 0; q < kQ; ++q)
-      a_[q * stride + n] = b_[q * stride + neighbour(n, -kE[q][0], -kE[q][1], -kE[q][2])];
+  // Pull streaming: f_q(x) = f_q^*(x - e_q), periodic on the torus (links fix the rest).
+  const index_t rows = static_cast<index_t>(n_[1]) * n_[2], nx = n_[0], ny = n_[1];
+  chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
+    for (index_t r = r0; r < r1; ++r) {
+      const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
+      for (int i = 0; i < n_[0]; ++i)
+        for (int q = 0; q < kQ; ++q) {
+          const index_t from = wrap(i - kE[q][0], n_[0]) +
+                               nx * (wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]));
+          a_[q * stride + r * nx + i] = b_[q * stride + from];
+        }
+    }
   });
   bad_cell_ = tally.cell;
   return static_cast<int>(std::min<long>(tally.bad, 1 << 30));

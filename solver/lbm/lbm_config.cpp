@@ -24,15 +24,19 @@ bool finite(const Vec3& v) {
 }
 
 // Stable-velocity table: tau and the largest stable lattice velocity for each operator,
-// measured with the full-tier stability map (3D Taylor-Green vortex, float storage; see
-// docs/lbm.md for the grid and step count). 0.5 is the largest velocity the map tries.
+// measured with the full-tier stability map (3D Taylor-Green vortex, float storage, 32^3,
+// 1000 steps; docs/lbm.md). 0.5 is the largest velocity the map tries.
 struct StabilityRow {
   double tau, bgk, trt, regularized;
 };
-constexpr StabilityRow kStability[] = {
-    {0.5001, 0.059, 0.044, 0.219}, {0.5005, 0.065, 0.0486, 0.230}, {0.501, 0.0717, 0.051, 0.241},
-    {0.505, 0.172, 0.0914, 0.323}, {0.51, 0.339, 0.164, 0.412},    {0.55, 0.5, 0.5, 0.5},
-    {2.0, 0.5, 0.5, 0.5}};
+constexpr StabilityRow kStability[] = {{0.5001, 0.0285, 0.0235, 0.083},
+                                       {0.5005, 0.0346, 0.0259, 0.106},
+                                       {0.501, 0.042, 0.0285, 0.180},
+                                       {0.505, 0.156, 0.0717, 0.339},
+                                       {0.51, 0.279, 0.135, 0.476},
+                                       {0.55, 0.5, 0.476, 0.5},
+                                       {0.6, 0.5, 0.5, 0.5},
+                                       {2.0, 0.5, 0.5, 0.5}};
 // The map is measured on small, smooth flows; production flows (walls, particles, larger
 // grid Reynolds numbers) are less forgiving, so validation keeps this safety factor.
 constexpr double kStabilitySafety = 0.5;

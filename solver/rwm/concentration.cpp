@@ -59,8 +59,7 @@ void bin_concentration(const SoluteParticles& particles, double mass_per_particl
     const AxisStencil sz =
         axis_stencil(particles.z[p], grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
     const int is[2] = {sx.i0, sx.i1}, js[2] = {sy.i0, sy.i1}, ks[2] = {sz.i0, sz.i1};
-    const double wx[2] = {1.0 - sx.f, sx.f}, wy[2] = {1.0 - sy.f, sy.f},
-                 wz[2] = {1.0 - sz.f, sz.f};
+    const double wx[2] = {1.0 - sx.f, sx.f}, wy[2] = {1.0 - sy.f, sy.f}, wz[2] = {1.0 - sz.f, sz.f};
     for (int c = 0; c < 2; ++c)
       for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a)

@@ -80,8 +80,12 @@ inline void sincos_turns_inline(double v, double& s_out, double& c_out) {
 
 }  // namespace
 
-double fast_log_unit(double u) { return log_unit_inline(u); }
-void fast_sincos_turns(double v, double& s, double& c) { sincos_turns_inline(v, s, c); }
+double fast_log_unit(double u) {
+  return log_unit_inline(u);
+}
+void fast_sincos_turns(double v, double& s, double& c) {
+  sincos_turns_inline(v, s, c);
+}
 
 namespace {
 
@@ -128,8 +132,8 @@ void philox_words_batch(std::uint64_t seed, const std::uint64_t* ids, std::uint6
 // Box-Muller on the four words exactly as counter_normals3: radii from words 0 and 2 (uniform
 // in (0, 1]), angles from words 1 and 3 (uniform in [0, 1)); the fourth normal is discarded.
 void counter_normals3_batch(std::uint64_t seed, const std::uint64_t* __restrict ids,
-                            std::uint64_t counter, double* __restrict n0,
-                            double* __restrict n1, double* __restrict n2) {
+                            std::uint64_t counter, double* __restrict n0, double* __restrict n1,
+                            double* __restrict n2) {
   const std::uint32_t k0 = static_cast<std::uint32_t>(seed);
   const std::uint32_t k1 = static_cast<std::uint32_t>(seed >> 32);
   const std::uint32_t t0 = static_cast<std::uint32_t>(counter);

@@ -26,8 +26,7 @@ void validate_domain(const SoluteDomain& domain, const std::string& key) {
     const bool low_periodic = domain.faces[2 * a] == FaceBoundary::kPeriodic;
     const bool high_periodic = domain.faces[2 * a + 1] == FaceBoundary::kPeriodic;
     if (low_periodic != high_periodic) {
-      throw InputError(key + ".boundaries." + face_name(2 * a),
-                       boundary_name(domain.faces[2 * a]),
+      throw InputError(key + ".boundaries." + face_name(2 * a), boundary_name(domain.faces[2 * a]),
                        std::string("periodic on both ") + face_name(2 * a) + " and " +
                            face_name(2 * a + 1) + " or on neither");
     }

@@ -36,7 +36,7 @@ SoluteDomain make_box_domain(const Vec3& lo, const Vec3& hi, FaceBoundary all_fa
 // flags from the faces.
 NodeGrid node_grid_for(const SoluteDomain& domain, double dx);
 
-const char* face_name(int face);  // "x-", "x+", ...
+const char* face_name(int face);            // "x-", "x+", ...
 const char* boundary_name(FaceBoundary b);  // "periodic", "reflecting", "open"
 
 }  // namespace rwmi

@@ -43,8 +43,7 @@ std::uint64_t add_uniform_box(SoluteParticles& particles, const Vec3& lo, const 
 
 // Rejection from the enclosing cube (acceptance pi/6); attempt a uses counter kSourceCounter + a.
 std::uint64_t add_uniform_sphere(SoluteParticles& particles, const Vec3& centre, double radius,
-                                 std::uint64_t count, std::uint64_t first_id,
-                                 std::uint64_t seed) {
+                                 std::uint64_t count, std::uint64_t first_id, std::uint64_t seed) {
   reserve_more(particles, count);
   for (std::uint64_t k = 0; k < count; ++k) {
     const std::uint64_t id = first_id + k;

@@ -9,8 +9,7 @@ bool is_lattice_sampler(const VelocitySampler& sampler) {
 
 Vec3 velocity_at(const VelocitySampler& sampler, const Vec3& p) {
   Vec3 u;
-  std::visit([&](const auto& s) { s.sample(p.x(), p.y(), p.z(), u.x(), u.y(), u.z()); },
-             sampler);
+  std::visit([&](const auto& s) { s.sample(p.x(), p.y(), p.z(), u.x(), u.y(), u.z()); }, sampler);
   return u;
 }
 

@@ -110,9 +110,8 @@ struct LatticeVelocityFieldT {
     const std::ptrdiff_t idx[8] = {sx.i0 + r00, sx.i1 + r00, sx.i0 + r10, sx.i1 + r10,
                                    sx.i0 + r01, sx.i1 + r01, sx.i0 + r11, sx.i1 + r11};
     const double gx = 1.0 - sx.f, gy = 1.0 - sy.f, gz = 1.0 - sz.f;
-    const double w[8] = {gx * gy * gz,         sx.f * gy * gz,         gx * sy.f * gz,
-                         sx.f * sy.f * gz,     gx * gy * sz.f,         sx.f * gy * sz.f,
-                         gx * sy.f * sz.f,     sx.f * sy.f * sz.f};
+    const double w[8] = {gx * gy * gz,   sx.f * gy * gz,   gx * sy.f * gz,   sx.f * sy.f * gz,
+                         gx * gy * sz.f, sx.f * gy * sz.f, gx * sy.f * sz.f, sx.f * sy.f * sz.f};
     double ax = 0.0, ay = 0.0, az = 0.0;
     for (int c = 0; c < 8; ++c) {
       ax += w[c] * static_cast<double>(ux[idx[c]]);

@@ -36,6 +36,9 @@ void estimate_memory(const Scene& scene, ModulePlan& plan) {
     if (scene.output.particles_subsample > 0 && k < particles) bytes += particles * 16.0;  // hashes
     add_memory(plan, "solute particle cloud output", bytes);
   }
+  // The program, its shared libraries (VTK, OSMesa) and allocator slack: calibrated so that
+  // the default scene's estimate matches its measured peak resident size (162 MiB).
+  add_memory(plan, "program and libraries", 50.0 * 1024 * 1024);
 }
 
 std::string yes_no(bool on) {

@@ -134,9 +134,9 @@ class TableReporter : public benchmark::BenchmarkReporter {
 
  private:
   static void print(const Row& r, double wall) {
-    std::printf("%-12s %-28s %7d %-22s %12s  %-20s %10s\n", r.benchmark.c_str(),
-                r.variant.c_str(), r.threads, r.metric.c_str(), format_value(r.value).c_str(),
-                r.unit.c_str(), wall >= 0 ? format_value(wall).c_str() : "");
+    std::printf("%-12s %-28s %7d %-22s %12s  %-20s %10s\n", r.benchmark.c_str(), r.variant.c_str(),
+                r.threads, r.metric.c_str(), format_value(r.value).c_str(), r.unit.c_str(),
+                wall >= 0 ? format_value(wall).c_str() : "");
   }
   std::vector<Row> rows_;
 };
@@ -146,8 +146,7 @@ bool write_csv(const std::string& path, const std::vector<Row>& rows) {
   out << "benchmark,variant,threads,metric,value,unit\n";
   for (const Row& r : rows) {
     out << csv_field(r.benchmark) << ',' << csv_field(r.variant) << ',' << r.threads << ','
-        << csv_field(r.metric) << ',' << format_value(r.value) << ',' << csv_field(r.unit)
-        << '\n';
+        << csv_field(r.metric) << ',' << format_value(r.value) << ',' << csv_field(r.unit) << '\n';
   }
   out.close();
   return out && std::rename((path + ".tmp").c_str(), path.c_str()) == 0;

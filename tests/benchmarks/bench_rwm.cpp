@@ -22,8 +22,8 @@ namespace {
 using namespace rwmi;
 
 constexpr int kCells = 128;
-constexpr double kDx = 1e-3;                       // m, as the paper's §3.1
-constexpr double kStreamedBytes = 32.0 + 24.0;     // per particle-step
+constexpr double kDx = 1e-3;                    // m, as the paper's §3.1
+constexpr double kStreamedBytes = 32.0 + 24.0;  // per particle-step
 
 SoluteDomain bench_domain() {
   return make_box_domain(Vec3::Zero(), Vec3::Constant(kCells * kDx), FaceBoundary::kPeriodic);
@@ -73,7 +73,8 @@ VelocitySampler make_sampler(const std::string& kind) {
   if (kind == "zero_flow") return ZeroFlow{};
   if (kind == "constant_flow") return ConstantFlow{Vec3(1.0, 0.0, 0.0)};
   const Field& f = field();
-  if (kind == "trilinear128") return LatticeVelocityField{f.grid, f.ux.data(), f.uy.data(), f.uz.data()};
+  if (kind == "trilinear128")
+    return LatticeVelocityField{f.grid, f.ux.data(), f.uy.data(), f.uz.data()};
   return LatticeVelocityFieldF{f.grid, f.fx.data(), f.fy.data(), f.fz.data()};
 }
 
@@ -107,8 +108,8 @@ const bool registered = [] {
       for (int threads : {1, 2}) {
         const std::string name = "rwm/" + kind + (n == 1000000 ? "_1e6" : "_1e7") +
                                  "/threads:" + std::to_string(threads);
-        benchmark::RegisterBenchmark(
-            name.c_str(), [=](benchmark::State& s) { walk(s, kind, n, threads); })
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [=](benchmark::State& s) { walk(s, kind, n, threads); })
             ->Iterations(n == 1000000 ? 32 : 16)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);

@@ -29,7 +29,8 @@ Posed pose(const ContactShape& s, const Vec3& x, const Quat& q) {
 }
 
 TEST(ContactGeometry, SpheresGiveAnalyticOverlapNormalAndPoint) {
-  const ContactShape a = make_sphere_contact_shape(1.0, 0.3), b = make_sphere_contact_shape(0.5, 0.4);
+  const ContactShape a = make_sphere_contact_shape(1.0, 0.3),
+                     b = make_sphere_contact_shape(0.5, 0.4);
   const Vec3 dir = Vec3(1.0, 2.0, -0.5).normalized();
   for (double distance : {1.2, 1.45, 1.6}) {
     const Posed p0 = pose(a, Vec3(0.1, 0.2, 0.3), Quat::Identity());
@@ -44,8 +45,8 @@ TEST(ContactGeometry, SpheresGiveAnalyticOverlapNormalAndPoint) {
     const Vec3 expected_point = Vec3(0.1, 0.2, 0.3) + (1.0 - 0.5 * overlap) * dir;
     EXPECT_NEAR((c.point - expected_point).norm(), 0.0, 1e-10);
     // The paper's estimate (stages 1-2) is exact for spheres too.
-    const PairContact e = metaball_pair_estimate(p0.view(), a.dilation, p1.view(), b.dilation,
-                                                 a.core_scale());
+    const PairContact e =
+        metaball_pair_estimate(p0.view(), a.dilation, p1.view(), b.dilation, a.core_scale());
     EXPECT_NEAR(e.overlap, overlap, 1e-10);
   }
 }
@@ -55,14 +56,13 @@ TEST(ContactGeometry, SphereOnPlane) {
   const Vec3 n = Vec3(0.0, 1.0, 1.0).normalized();
   const Vec3 wall = Vec3(1.0, 0.0, 0.0);
   const Posed p = pose(s, wall + 0.45 * n + Vec3(0.3, 0.0, 0.0), Quat::Identity());
-  const PlaneContact c = metaball_plane_contact(p.view(), s.dilation, wall, n, s.core_scale(),
-                                                nullptr);
+  const PlaneContact c =
+      metaball_plane_contact(p.view(), s.dilation, wall, n, s.core_scale(), nullptr);
   ASSERT_EQ(c.status, ContactStatus::kConverged);
   EXPECT_NEAR(c.overlap, 0.05, 1e-10);
   // Eq. 11: x_cp = x_cw + delta/2 n.
   EXPECT_NEAR((c.point - (wall + Vec3(0.3, 0, 0) + 0.025 * n)).norm(), 0.0, 1e-10);
 }
-
 
 struct PoseStats {
   int poses = 0, approximate = 0, failed = 0, fallback = 0;
@@ -143,21 +143,21 @@ PoseStats random_pose_check(int poses, unsigned seed,
     guess.b = earlier.b;
     guess.lambda = earlier.lambda;
     guess.mu = earlier.mu;
-    check(metaball_pair_contact(b0.view(), b0.shape.dilation, b1.view(), b1.shape.dilation,
-                                scale, &guess));
+    check(metaball_pair_contact(b0.view(), b0.shape.dilation, b1.view(), b1.shape.dilation, scale,
+                                &guess));
     ++st.poses;
   }
   return st;
 }
 
 TEST(ContactGeometry, RandomMetaballPairsMatchBruteForce) {
-  const PoseStats st = random_pose_check(60, 11, [](std::mt19937& rng) {
-    return reference::random_core(rng, 0.12);
-  });
-  std::printf("poses %d solves %d outside tolerance %d approximate %d fallback %d "
-              "max overlap error %.2e R_s, normal %.2e\n",
-              st.poses, st.solves, st.outside_tolerance, st.approximate, st.fallback,
-              st.max_overlap_error, st.max_normal_error);
+  const PoseStats st = random_pose_check(
+      60, 11, [](std::mt19937& rng) { return reference::random_core(rng, 0.12); });
+  std::printf(
+      "poses %d solves %d outside tolerance %d approximate %d fallback %d "
+      "max overlap error %.2e R_s, normal %.2e\n",
+      st.poses, st.solves, st.outside_tolerance, st.approximate, st.fallback, st.max_overlap_error,
+      st.max_normal_error);
   EXPECT_GT(st.poses, 50);
   EXPECT_EQ(st.failed, 0);
   // Issue 5 asks for overlap error < 1% of R_s and normal error < 0.01. These random cores are

@@ -98,8 +98,8 @@ inline void closest_pair(const Sampled& s0, const Sampled& s1, int& i0, int& i1,
 }
 
 struct Reference {
-  double core_distance = 0.0;  // > 0: cores apart
-  Vec3 normal = Vec3::UnitX(); // outward normal of core 0 at its closest point
+  double core_distance = 0.0;   // > 0: cores apart
+  Vec3 normal = Vec3::UnitX();  // outward normal of core 0 at its closest point
   bool intersecting = false;
 };
 

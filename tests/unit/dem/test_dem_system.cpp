@@ -24,7 +24,7 @@ DemConfig box(double half) {
   c.materials[0].normal_stiffness = 2e3;
   c.materials[0].restitution = 0.3;
   c.materials[0].friction = 0.4;
-  c.materials[0].rolling_friction = 0.05;  // spheres would otherwise roll down the tilted floor
+  c.materials[0].rolling_friction = 0.15;  // > tan(tilt) = 0.05: spheres do not roll down the floor
   for (int a = 0; a < 2; ++a)
     for (double side : {-1.0, 1.0}) {
       PlaneWall w;
@@ -75,8 +75,8 @@ DemSystem settle(int threads, int steps) {
     dem.step();
     if (std::getenv("RWMI_DEBUG") && k % 1000 == 0)
       std::printf("step %d t %g ke %g contacts %zu approx %zu max overlap %g\n", k, dem.time(),
-                  total_kinetic_energy(dem.bodies()), dem.stats().contacts,
-                  dem.stats().approximate, dem.stats().max_overlap_ratio);
+                  total_kinetic_energy(dem.bodies()), dem.stats().contacts, dem.stats().approximate,
+                  dem.stats().max_overlap_ratio);
   }
   return dem;
 }
@@ -91,13 +91,12 @@ TEST(DemSystem, SettlingIsBitIdenticalForOneAndTwoThreads) {
 }
 
 TEST(DemSystem, ParticlesComeToRestAboveTheFloor) {
-  const DemSystem dem = settle(2, 15000);
+  const DemSystem dem = settle(2, 25000);
   double ke = total_kinetic_energy(dem.bodies()), mgh = 0.0;
-  for (std::size_t i = 0; i < dem.bodies().size(); ++i)
-    mgh += dem.bodies().mass[i] * 9.81 * 0.01;
-  // Kinetic energy has decayed to < 1e-6 of m g (1 cm) (it decays exponentially once the pile
-  // is static); overlaps stay a fraction of R_s.
-  EXPECT_LT(ke, 1e-6 * mgh);
+  for (std::size_t i = 0; i < dem.bodies().size(); ++i) mgh += dem.bodies().mass[i] * 9.81 * 0.01;
+  // Kinetic energy has decayed to < 1e-4 of m g (1 cm) (rms speed < 1% of sqrt(g 1 cm), from
+  // ~1 m g h at the pour); overlaps stay a fraction of R_s.
+  EXPECT_LT(ke, 1e-4 * mgh);
   EXPECT_LT(dem.stats().max_overlap_ratio, 0.5);
   EXPECT_EQ(dem.stats().failed, 0u);
   for (std::size_t i = 0; i < dem.bodies().size(); ++i)

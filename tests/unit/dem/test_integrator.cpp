@@ -26,8 +26,7 @@ double analytic_period(const Vec3& inertia, double energy, double l2) {
   double i1 = inertia[0], i2 = inertia[1], i3 = inertia[2];
   if (l2 < 2.0 * energy * i2) std::swap(i1, i3);
   const double lambda = std::sqrt((i3 - i2) * (l2 - 2.0 * energy * i1) / (i1 * i2 * i3));
-  const double k2 =
-      (i2 - i1) * (2.0 * energy * i3 - l2) / ((i3 - i2) * (l2 - 2.0 * energy * i1));
+  const double k2 = (i2 - i1) * (2.0 * energy * i3 - l2) / ((i3 - i2) * (l2 - 2.0 * energy * i1));
   return 4.0 * std::comp_ellint_1(std::sqrt(k2)) / lambda;
 }
 

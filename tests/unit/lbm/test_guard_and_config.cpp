@@ -91,7 +91,7 @@ TEST(Config, ValidationNamesTheKey) {
 }
 
 // The paper's settings: dx = 1e-3 m, dt = 2e-4 s, nu = 1e-6 m^2/s give tau = 0.5006. With a
-// flow of 0.4 m/s (lattice velocity 0.08, Mach 0.14) BGK and TRT are beyond their stability
+// flow of 0.25 m/s (lattice velocity 0.05, Mach 0.087) BGK and TRT are beyond their stability
 // limit at this tau (with the safety factor) and are refused with the remedy named; the
 // regularized operator is accepted, and describe() prints tau, Mach and grid Re.
 TEST(Config, PaperSettingsNeedAStableOperator) {
@@ -99,7 +99,7 @@ TEST(Config, PaperSettingsNeedAStableOperator) {
   c.cells = {16, 16, 16};
   c.units = Units{1e-3, 2e-4, 1000.0};
   c.viscosity = 1e-6;
-  c.expected_velocity = 0.4;
+  c.expected_velocity = 0.25;
   EXPECT_NEAR(c.tau(), 0.5006, 1e-12);
   c.collision = Collision::kBgk;
   try {
@@ -115,7 +115,7 @@ TEST(Config, PaperSettingsNeedAStableOperator) {
   EXPECT_NO_THROW(c.validate());
   EXPECT_NE(c.describe().find("tau = 0.5006"), std::string::npos) << c.describe();
   EXPECT_NE(c.describe().find("Mach"), std::string::npos);
-  EXPECT_NE(c.describe().find("grid Reynolds number = 400"), std::string::npos) << c.describe();
+  EXPECT_NE(c.describe().find("grid Reynolds number = 250"), std::string::npos) << c.describe();
 }
 
 }  // namespace

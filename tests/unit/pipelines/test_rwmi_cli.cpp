@@ -168,3 +168,24 @@ TEST(RwmiCli, ShippedScenesAreValid) {
     EXPECT_EQ(r.exit_code, 0) << name << "\n" << r.output;
   }
 }
+
+namespace {
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(RwmiCli, OutputDoesNotDependOnTheThreadCount) {
+  // The walk is keyed by (seed, particle id, step) and binning is exact integer counting, so
+  // the files of a 1-thread and a 2-thread run must be byte-identical.
+  const fs::path dir = fresh_dir("threads");
+  write_scene(dir, kSmallScene);
+  ASSERT_EQ(rwmi("run scene.json -q --threads 1 --out one", dir).exit_code, 0);
+  ASSERT_EQ(rwmi("run scene.json -q --threads 2 --out two", dir).exit_code, 0);
+  for (const char* name : {"fields_000010.vti", "solute_000010.vtp", "fields.pvd"}) {
+    const std::string a = read_file(dir / "one" / name), b = read_file(dir / "two" / name);
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_TRUE(a == b) << name << " differs between 1 and 2 threads";
+  }
+}

@@ -26,7 +26,9 @@ SoluteParticles awkward_cloud(const SoluteDomain& d) {
   return p;
 }
 
-double total(const std::vector<double>& c) { return std::accumulate(c.begin(), c.end(), 0.0); }
+double total(const std::vector<double>& c) {
+  return std::accumulate(c.begin(), c.end(), 0.0);
+}
 
 // Eq. 16: sum over nodes of C dx^3 = N m_s. Nearest node: integer counts, exact. Cloud in cell:
 // each particle's 8 weights sum to 1 up to rounding, so the total is exact to ~N eps; 1e-12

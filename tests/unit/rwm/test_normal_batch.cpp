@@ -77,8 +77,8 @@ TEST(NormalBatch, NormalsMatchTheScalarReference) {
     counter_normals3_batch(42, ids, 7 + block % 3, n0, n1, n2);
     for (int i = 0; i < kNormalBatch; ++i) {
       const auto ref = counter_normals3(42, ids[i], 7 + block % 3);
-      worst = std::max({worst, std::fabs(n0[i] - ref[0]), std::fabs(n1[i] - ref[1]),
-                        std::fabs(n2[i] - ref[2])});
+      worst = std::max(
+          {worst, std::fabs(n0[i] - ref[0]), std::fabs(n1[i] - ref[1]), std::fabs(n2[i] - ref[2])});
     }
   }
   EXPECT_LT(worst, 1e-13);

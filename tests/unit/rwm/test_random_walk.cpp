@@ -43,7 +43,7 @@ SoluteDomain mixed_domain() {
   SoluteDomain d;
   d.lo = Vec3(0.0, -0.5, 0.25);
   d.hi = Vec3(1.0, 0.5, 1.25);
-  d.faces = {FaceBoundary::kPeriodic, FaceBoundary::kPeriodic, FaceBoundary::kReflecting,
+  d.faces = {FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,   FaceBoundary::kReflecting,
              FaceBoundary::kOpen,     FaceBoundary::kReflecting, FaceBoundary::kReflecting};
   return d;
 }
@@ -82,9 +82,9 @@ void expect_bit_identical(const SoluteParticles& a, const SoluteParticles& b) {
 TEST(RandomWalk, OneAndTwoThreadsGiveBitIdenticalResults) {
   const SoluteDomain d = mixed_domain();
   const TestField field(d, 0.1);
-  const std::vector<VelocitySampler> samplers = {
-      ZeroFlow{}, ConstantFlow{Vec3(0.01, 0.02, -0.01)},
-      PlanePoiseuille{2, 0, 0.25, 1.25, 0.05}, field.sampler()};
+  const std::vector<VelocitySampler> samplers = {ZeroFlow{}, ConstantFlow{Vec3(0.01, 0.02, -0.01)},
+                                                 PlanePoiseuille{2, 0, 0.25, 1.25, 0.05},
+                                                 field.sampler()};
   for (const auto& sampler : samplers) {
     SoluteLedger l1, l2;
     const SoluteParticles a = run(1, sampler, d, 20011, 12, l1);
@@ -129,9 +129,9 @@ TEST(RandomWalk, ReflectionIsExactImageReflection) {
   struct Case {
     double in, out;
   };
-  for (const Case c : {Case{-0.25, 0.25}, Case{1.25, 0.75}, Case{2.5, 0.5}, Case{-1.75, 0.25},
-                       Case{-3.5, 0.5}, Case{10.25, 0.25}, Case{11.75, 0.25}, Case{1.0, 1.0},
-                       Case{0.0, 0.0}, Case{0.375, 0.375}}) {
+  for (const Case c :
+       {Case{-0.25, 0.25}, Case{1.25, 0.75}, Case{2.5, 0.5}, Case{-1.75, 0.25}, Case{-3.5, 0.5},
+        Case{10.25, 0.25}, Case{11.75, 0.25}, Case{1.0, 1.0}, Case{0.0, 0.0}, Case{0.375, 0.375}}) {
     double q = c.in;
     EXPECT_EQ(apply_axis_boundary(q, 0, d), -1);
     EXPECT_EQ(q, c.out) << "from " << c.in;

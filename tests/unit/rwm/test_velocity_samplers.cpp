@@ -48,9 +48,9 @@ TEST(LatticeSampler, ReproducesALinearFieldExactlyIncludingTheLastCell) {
   const Vec3 last = f.grid.node_position(7, 5, 4);
   for (int k = 0; k <= 20; ++k) {
     const double t = k / 20.0;  // t = 1 is exactly on the last node
-    for (const Vec3& p : {Vec3(first + t * (last - first)),
-                          Vec3(first.x() + t * (last.x() - first.x()), last.y() - 0.3 * t * 0.05,
-                               last.z() - 0.01 * t)}) {
+    for (const Vec3& p :
+         {Vec3(first + t * (last - first)), Vec3(first.x() + t * (last.x() - first.x()),
+                                                 last.y() - 0.3 * t * 0.05, last.z() - 0.01 * t)}) {
       Vec3 u;
       s.sample(p.x(), p.y(), p.z(), u.x(), u.y(), u.z());
       EXPECT_NEAR((u - linear(p)).norm(), 0.0, 1e-13) << p.transpose();
@@ -104,8 +104,7 @@ TEST(LatticeSampler, InterpolatesAcrossPeriodicSeams) {
   Vec3 u;
   const double z = hi_z - 0.25 * g.dx;
   f.sampler().sample(mid.x(), mid.y(), z, u.x(), u.y(), u.z());
-  const Vec3 expect =
-      0.75 * wave(g.node_position(3, 2, 4)) + 0.25 * wave(g.node_position(3, 2, 0));
+  const Vec3 expect = 0.75 * wave(g.node_position(3, 2, 4)) + 0.25 * wave(g.node_position(3, 2, 0));
   // x = node 3 exactly, so only the z weights matter.
   EXPECT_NEAR((u - expect).norm(), 0.0, 1e-12);
 }

@@ -7,10 +7,11 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 mkdir -p "$dir/run/snapshots" "$dir/photos"
 echo "step,time,file" > "$dir/run/snapshots/frames.csv"
+printf 'x,y\n0,0\n1,1\n2,4\n' > "$dir/d0.csv"
+"$rwmi" chart "$dir/d0.csv" --x x --y y --width 161 --height 121 \
+  --out "$dir/run/snapshots/frame_00000000.png" > /dev/null
 for k in 0 1 2 3; do
-  printf 'x,y\n0,0\n1,%d\n2,%d\n' "$k" "$((2 * k))" > "$dir/d$k.csv"
-  "$rwmi" chart "$dir/d$k.csv" --x x --y y --width 161 --height 121 \
-    --out "$dir/run/snapshots/frame_0000000$k.png" > /dev/null
+  [ "$k" -eq 0 ] || cp "$dir/run/snapshots/frame_00000000.png" "$dir/run/snapshots/frame_0000000$k.png"
   echo "$k,0.$k,frame_0000000$k.png" >> "$dir/run/snapshots/frames.csv"
 done
 cp "$dir/run/snapshots/frame_00000001.png" "$dir/photos/a.png"

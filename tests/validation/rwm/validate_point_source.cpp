@@ -29,6 +29,7 @@
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/random_walk.hpp"
 #include "solver/rwm/solute_sources.hpp"
+#include "tests/validation/rwm/validation_cases.hpp"
 #include "tests/validation/rwm/validation_output.hpp"
 #include "tests/validation/rwm/validation_tier.hpp"
 
@@ -38,7 +39,9 @@ namespace {
 constexpr double kL = 0.1, kD = 1e-3, kDx = 1e-3, kDt = 2e-4;
 constexpr int kImages = 2;  // periodic images -2..2: sigma <= 0.015 m, the rest < 1e-40
 
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+double normal_cdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
 
 // Probability that a 1D Gaussian (centre c, std s) wrapped on [0, L) falls in cell i.
 double cell_probability(int i, double c, double s) {
@@ -72,8 +75,8 @@ struct ProfileErrors {
 
 // Profile along `axis` through `centre` at time t; appends CSV rows.
 ProfileErrors profile(const std::vector<std::uint32_t>& counts, const NodeGrid& g, int axis,
-                      const Vec3& centre, double t, std::uint64_t n_particles,
-                      std::ostream& csv, const std::string& case_name) {
+                      const Vec3& centre, double t, std::uint64_t n_particles, std::ostream& csv,
+                      const std::string& case_name) {
   const double s = std::sqrt(2 * kD * t), volume = kDx * kDx * kDx;
   const int b = (axis + 1) % 3, c = (axis + 2) % 3;
   const auto nb = nearest_two_nodes(centre[b], g.n[b]);
@@ -108,11 +111,11 @@ ProfileErrors profile(const std::vector<std::uint32_t>& counts, const NodeGrid& 
           std::sqrt(sum_var / sum_cell2)};
 }
 
-void run_point_source(const std::string& case_name, const Vec3& u) {
+void run_point_source(const std::string& case_name, const Vec3& u, std::uint64_t seed) {
   Stopwatch clock;
   const std::uint64_t n = kTier.point_source_particles;
-  const SoluteDomain domain = make_box_domain(Vec3::Zero(), Vec3::Constant(kL),
-                                              FaceBoundary::kPeriodic);
+  const SoluteDomain domain =
+      make_box_domain(Vec3::Zero(), Vec3::Constant(kL), FaceBoundary::kPeriodic);
   const NodeGrid grid = node_grid_for(domain, kDx);
   const Vec3 x0 = Vec3::Constant(0.5 * kL);
   SoluteParticles p;
@@ -121,11 +124,11 @@ void run_point_source(const std::string& case_name, const Vec3& u) {
   p.track_previous(true);  // to unwrap periodic crossings step by step
   std::vector<std::int32_t> wraps[3];
   for (auto& w : wraps) w.assign(n, 0);
-  const RandomWalkParams params{kD, kDt, 20240531, 0};
+  const RandomWalkParams params{kD, kDt, seed, 0};
   const VelocitySampler sampler = u.isZero() ? VelocitySampler(ZeroFlow{}) : ConstantFlow{u};
   std::ofstream csv(output_path(case_name + ".csv"));
   csv << "case,time_s,axis,position_m,c_sim,c_cell_exact,c_analytic\n";
-  double worst_var = 0, worst_eq = 0, worst_cell_ratio = 0;
+  double worst_var = 0, worst_eq = 0, worst_cell_ratio = 0, first_eq = 0;
   int step = 0;
   for (const int checkpoint : {100, 250, 500}) {
     for (; step < checkpoint; ++step) {
@@ -158,30 +161,33 @@ void run_point_source(const std::string& case_name, const Vec3& u) {
     std::vector<std::uint32_t> counts;
     count_per_node(p, grid, counts);
     Vec3 centre;
-    for (int a = 0; a < 3; ++a) centre[a] = centre_unwrapped[a] - kL * std::floor(centre_unwrapped[a] / kL);
+    for (int a = 0; a < 3; ++a)
+      centre[a] = centre_unwrapped[a] - kL * std::floor(centre_unwrapped[a] / kL);
     for (int a = 0; a < 3; ++a) {
       const ProfileErrors e = profile(counts, grid, a, centre, t, n, csv, case_name);
       EXPECT_LT(e.e_cell, 2 * e.e_noise) << "axis " << a << " t " << t;
       EXPECT_LT(e.e_eq, 2 * e.e_noise + 0.01) << "axis " << a << " t " << t;
       worst_eq = std::max(worst_eq, e.e_eq);
+      if (checkpoint == 100) first_eq = std::max(first_eq, e.e_eq);
       worst_cell_ratio = std::max(worst_cell_ratio, e.e_cell / e.e_noise);
     }
   }
   std::ostringstream fields;
-  fields << "tier=" << kTier.name << " N=" << n << " profile_rel_l2_error_max=" << worst_eq
+  fields << "tier=" << kTier.name << " N=" << n << " profile_rel_l2_error_t0.02=" << first_eq
+         << " profile_rel_l2_error_max=" << worst_eq
          << " error_over_sampling_noise_max=" << worst_cell_ratio
-         << " variance_rel_error_max=" << worst_var << " variance_tolerance="
-         << 5 * std::sqrt(2.0 / n) << " wall_s=" << clock.seconds();
+         << " variance_rel_error_max=" << worst_var
+         << " variance_tolerance=" << 5 * std::sqrt(2.0 / n) << " wall_s=" << clock.seconds();
   write_summary(case_name, fields.str());
 }
 
-TEST(RwmValidation, PointSourceNoFlowMatchesEq31) {
-  run_point_source("rwm_point_source_no_flow", Vec3::Zero());
-}
-
-TEST(RwmValidation, PointSourceConstantFlowMatchesEq34) {
-  run_point_source("rwm_point_source_constant_flow", Vec3(1.0, 0.0, 0.0));
-}
-
 }  // namespace
+
+void validate_point_source_no_flow() {
+  run_point_source("rwm_point_source_no_flow", Vec3::Zero(), 20240531);
+}
+
+void validate_point_source_constant_flow() {
+  run_point_source("rwm_point_source_constant_flow", Vec3(1.0, 0.0, 0.0), 20240601);
+}
 }  // namespace rwmi::validation

@@ -21,6 +21,7 @@
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/random_walk.hpp"
 #include "solver/rwm/solute_sources.hpp"
+#include "tests/validation/rwm/validation_cases.hpp"
 #include "tests/validation/rwm/validation_output.hpp"
 #include "tests/validation/rwm/validation_tier.hpp"
 
@@ -35,9 +36,13 @@ double chi2_quantile(int k, double z) {
 }
 constexpr double kZ1e6 = 4.753;  // standard normal upper 1e-6 quantile
 
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+double normal_cdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
 
-TEST(RwmValidation, UniformCloudInClosedBoxStaysUniform) {
+}  // namespace
+
+void validate_closed_box_uniform() {
   Stopwatch clock;
   const double L = 0.01;
   const SoluteDomain domain =
@@ -76,11 +81,11 @@ TEST(RwmValidation, UniformCloudInClosedBoxStaysUniform) {
   write_summary("rwm_closed_box_uniform", fields.str());
 }
 
-TEST(RwmValidation, PointSourceNearWallMatchesMethodOfImages) {
+void validate_wall_images() {
   Stopwatch clock;
   const double D = 1e-3, dt = 2e-4, x0 = 0.005, width = 0.12, bin = 1e-3;
-  SoluteDomain domain = make_box_domain(Vec3::Zero(), Vec3(width, 0.02, 0.02),
-                                        FaceBoundary::kPeriodic);
+  SoluteDomain domain =
+      make_box_domain(Vec3::Zero(), Vec3(width, 0.02, 0.02), FaceBoundary::kPeriodic);
   domain.faces[kXMinus] = domain.faces[kXPlus] = FaceBoundary::kReflecting;
   const std::uint64_t n = kTier.wall_source_particles;
   SoluteParticles p;
@@ -117,15 +122,16 @@ TEST(RwmValidation, PointSourceNearWallMatchesMethodOfImages) {
     double chi2 = 0, d2 = 0, e2 = 0, var = 0;
     for (int b = 0; b < bins; ++b) {
       const double expected = n * probability(edges[b], edges[b + 1]);
-      const double free = n * (normal_cdf((edges[b + 1] - x0) / s) - normal_cdf((edges[b] - x0) / s));
+      const double free =
+          n * (normal_cdf((edges[b + 1] - x0) / s) - normal_cdf((edges[b] - x0) / s));
       chi2 += (counts[b] - expected) * (counts[b] - expected) / expected;
       if (b < bins - 1) {  // profile error over the 1 mm bins
         d2 += (counts[b] - expected) * (counts[b] - expected);
         e2 += expected * expected;
         var += expected;
       }
-      csv << "rwm_wall_images," << t << ',' << edges[b] << ',' << edges[b + 1] << ','
-          << counts[b] << ',' << expected << ',' << free << '\n';
+      csv << "rwm_wall_images," << t << ',' << edges[b] << ',' << edges[b + 1] << ',' << counts[b]
+          << ',' << expected << ',' << free << '\n';
     }
     EXPECT_LT(chi2, chi2_quantile(bins - 1, kZ1e6)) << "t " << t << " bins " << bins;
     const double l2 = std::sqrt(d2 / e2), noise = std::sqrt(var / e2);
@@ -138,6 +144,4 @@ TEST(RwmValidation, PointSourceNearWallMatchesMethodOfImages) {
          << " error_over_sampling_noise_max=" << worst_ratio << " wall_s=" << clock.seconds();
   write_summary("rwm_wall_images", fields.str());
 }
-
-}  // namespace
 }  // namespace rwmi::validation

@@ -1,0 +1,13 @@
+# Imaging: metaball surface meshes, shape features (Table 1), Metaball-Imaging of the bunny.
+if(NOT TARGET rwmi_imaging)
+  return()
+endif()
+rwmi_add_test(imaging_test_metaball_surface SOURCES test_metaball_surface.cpp
+  DEPS rwmi::imaging LABELS unit)
+rwmi_add_test(imaging_test_shape_features SOURCES test_shape_features.cpp
+  DEPS rwmi::imaging LABELS quick)
+rwmi_add_test(imaging_test_metaball_imaging SOURCES test_metaball_imaging.cpp
+  DEPS rwmi::imaging LABELS quick)
+foreach(t imaging_test_shape_features imaging_test_metaball_imaging)
+  target_compile_definitions(${t} PRIVATE RWMI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endforeach()

@@ -1,0 +1,48 @@
+// Metaball-Imaging: a synthetic metaball mesh is recovered, and the Stanford bunny (real scan,
+// data/meshes/bunny.ply) is reconstructed with <= 40 control points to a mean surface error
+// <= 2% of the volume-equivalent diameter and a volume error <= 3% (issue acceptance).
+#include <gtest/gtest.h>
+#include <vtkPolyData.h>
+
+#include <cstdio>
+#include <string>
+
+#include "solver/imaging/mesh_io.hpp"
+#include "solver/imaging/metaball_imaging.hpp"
+#include "solver/imaging/metaball_surface.hpp"
+
+namespace rwmi {
+namespace {
+
+TEST(MetaballImaging, RecoversASyntheticMetaball) {
+  const Metaball truth({Vec3(-1.0, 0, 0), Vec3(1.0, 0.3, 0)}, {1.2, 0.9});
+  const auto mesh = metaball_surface_mesh(truth, {48, true});
+  ImagingOptions opt;
+  opt.control_points = 4;
+  opt.surface_samples = 1500;
+  opt.interior_grid = 24;
+  const ImagingResult r = metaball_imaging(mesh, opt);
+  std::printf("synthetic: mean %.3f%%  max %.3f%%  volume %.3f%%\n", 100 * r.mean_distance,
+              100 * r.max_distance, 100 * r.volume_error());
+  EXPECT_LT(r.mean_distance, 0.01);
+  EXPECT_LT(r.volume_error(), 0.01);
+}
+
+TEST(MetaballImaging, StanfordBunnyWithFortyPoints) {
+  const auto mesh = read_surface_mesh(std::string(RWMI_DATA_DIR) + "/meshes/bunny.ply");
+  MeshRepair repair;
+  const auto closed = repair_surface_mesh(mesh, &repair);
+  ASSERT_EQ(repair.boundary_edges_after, 0);
+  ImagingOptions opt;
+  opt.control_points = 40;
+  const ImagingResult r = metaball_imaging(closed, opt);
+  std::printf("bunny: %zu points  mean %.3f%%  max %.3f%%  volume %.3f%% of D_eq %.4g\n",
+              r.shape.size(), 100 * r.mean_distance, 100 * r.max_distance, 100 * r.volume_error(),
+              r.equivalent_diameter);
+  EXPECT_LE(r.shape.size(), 40u);
+  EXPECT_LE(r.mean_distance, 0.02);
+  EXPECT_LE(r.volume_error(), 0.03);
+}
+
+}  // namespace
+}  // namespace rwmi
