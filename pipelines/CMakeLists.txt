@@ -1,1 +1,2 @@
 add_subdirectory(rwmi)
+add_subdirectory(dem_demo)

@@ -46,7 +46,7 @@ using namespace rwmi::dem;
 namespace {
 
 struct Options {
-  std::string scene = "pipelines/scenes/dem_pour.json";
+  std::string scene = "pipelines/dem_demo/dem_pour.json";
   int particles = -1;
   double duration = -1.0;
   double box = -1.0;  // --box: square base side [m] (overrides domain.box x and y)
@@ -265,7 +265,7 @@ int run(const Options& opt) {
     s.metaball =
         scaled_to_equivalent_radius(read_shape_file(file.get<std::string>()).shape, radius);
     s.contact = contact_shape_from_metaball(s.metaball, dilation * radius);
-    if (opt.output) s.mesh = metaball_surface_mesh(s.metaball, SurfaceMeshOptions{24, true});
+    if (opt.output) s.mesh = metaball_surface_mesh(s.metaball, SurfaceMeshOptions{14, true});
     contact_shapes.push_back(s.contact);
     std::printf("shape %-28s %2zu core points, R_s %.2e m, bounding radius %.2e m\n",
                 file.get<std::string>().c_str(), s.contact.size(), s.contact.dilation,

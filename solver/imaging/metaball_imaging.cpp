@@ -252,8 +252,10 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
       fit_metaball(shape, surface, fit);
     }
   }
-  // Final volume correction (a common weight factor within ±20%).
-  shape = match_volume(shape, kPi / 6.0, 0.8, 1.2);
+  // Final volume correction: one common weight factor in [1/2, 2]. Dropping detached points
+  // can remove a sizeable part of the volume with few control points (8 points on the bunny
+  // lost 8.6% when the factor was limited to ±20%); the factor only scales the fitted shape.
+  shape = match_volume(shape, kPi / 6.0, 0.5, 2.0);
   // Errors, both ways, in units of the equivalent diameter (= 1 here).
   double sum = 0.0, max = 0.0;
   std::size_t count = 0;

@@ -46,10 +46,6 @@ Vec3 any_perpendicular(const Vec3& d) {
   return d.cross(a).normalized();
 }
 
-Vec3 direction_from_angles(double theta, double phi) {
-  return Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
-}
-
 }  // namespace
 
 Silhouette projected_silhouette(const Metaball& shape, const Vec3& direction, int grid) {
@@ -148,29 +144,34 @@ ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOp
   double best_area = -1.0;
   Vec3 best_dir = dirs[order[0]];
   for (int start = 0; start < std::min(options.starts, nd); ++start) {
+    // Pattern search in a tangent frame (u, v) at the coarse direction: unlike (θ, φ) it has
+    // no pole, where φ steps barely move the direction and raster noise kept the search
+    // wandering (a flat particle seen along its pole took 14 s). Moves must gain 1e-6 of the
+    // area (raster noise on a flat maximum is below that) and are capped at 8 per step size.
     const Vec3 d0 = dirs[order[start]];
-    double theta = std::acos(std::clamp(d0.z(), -1.0, 1.0)), phi = std::atan2(d0.y(), d0.x());
+    const Vec3 u = any_perpendicular(d0), v = d0.cross(u);
+    auto direction = [&](double a, double b) { return (d0 + a * u + b * v).normalized(); };
+    double a0 = 0.0, b0 = 0.0;
     double area = projected_silhouette(shape, d0, options.fine_grid).area;
     for (double step = 0.12; step > 3e-3; step *= 0.5) {
       bool moved = true;
-      while (moved) {
+      for (int moves = 0; moved && moves < 8; ++moves) {
         moved = false;
         const double cand[4][2] = {
-            {theta + step, phi}, {theta - step, phi}, {theta, phi + step}, {theta, phi - step}};
+            {a0 + step, b0}, {a0 - step, b0}, {a0, b0 + step}, {a0, b0 - step}};
         for (const auto& c : cand) {
           const double a =
-              projected_silhouette(shape, direction_from_angles(c[0], c[1]), options.fine_grid)
-                  .area;
-          if (a > area * (1.0 + 1e-12)) {
+              projected_silhouette(shape, direction(c[0], c[1]), options.fine_grid).area;
+          if (a > area * (1.0 + 1e-6)) {
             area = a;
-            theta = c[0];
-            phi = c[1];
+            a0 = c[0];
+            b0 = c[1];
             moved = true;
           }
         }
       }
     }
-    if (area > best_area) best_area = area, best_dir = direction_from_angles(theta, phi);
+    if (area > best_area) best_area = area, best_dir = direction(a0, b0);
   }
   const Silhouette sil = projected_silhouette(shape, best_dir, options.fine_grid);
   out.max_projected_area = sil.area;

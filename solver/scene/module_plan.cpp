@@ -22,10 +22,18 @@ void estimate_memory(const Scene& scene, ModulePlan& plan) {
   const double nodes = static_cast<double>(scene.domain.node_count());
   const double particles = static_cast<double>(scene.solute.particle_count());
   if (plan.rwm) add_memory(plan, "solute particles (x, y, z, id)", kParticleBytes * particles);
+  if (plan.lbm) {
+    const auto& c = scene.fluid.lbm;
+    const double value = c.precision == lbm::Precision::kFloat ? 4.0 : 8.0;
+    const double lattices = c.streaming == lbm::Streaming::kFast ? 1.0 : 2.0;
+    add_memory(plan, "lbm populations (19 per node)", nodes * 19 * value * lattices);
+    // SI density + velocity (double) kept by the solver, and the solid flags.
+    add_memory(plan, "lbm density, velocity and flags", nodes * (4 * 8.0 + 1.0));
+  }
   if (plan.bin_concentration)
     // double field + float32 copy for VTK + LZ4 buffer of about the same size.
     add_memory(plan, "concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
-  if (scene.output.write_velocity)
+  if (scene.output.write_velocity && !plan.lbm)
     add_memory(plan, "velocity field and its output copy", nodes * 3 * (8.0 + 4.0 + 4.0));
   if (scene.output.particles_enabled) {
     const double k = scene.output.particles_subsample > 0
@@ -56,6 +64,9 @@ std::string brief(double value) {
 
 ModulePlan make_plan(const Scene& scene) {
   ModulePlan plan;
+  // A prescribed flow skips lbm; no solute skips rwm (an lbm scene without solute runs only
+  // the fluid).
+  plan.lbm = scene.fluid.model == FlowModel::kLbm;
   plan.rwm = scene.solute.enabled;
   plan.bin_concentration = plan.rwm && scene.output.write_concentration;
   plan.schedule = OutputSchedule(scene.numerics.steps, scene.numerics.dt, scene.output.every_steps,
@@ -95,9 +106,22 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
   for (int f = 0; f < 6; ++f)
     faces += std::string(" ") + face_name(f) + " " + boundary_name(d.faces[f]);
   line(faces);
-  line("fluid: " + std::string(flow_model_name(scene.fluid.model)) +
-       " (prescribed), max |u| = " + format_number(scene.fluid.max_speed(d)) +
-       " m/s = " + brief(units.velocity_to_lattice(scene.fluid.max_speed(d))) + " dx/dt");
+  if (plan.lbm) {
+    const lbm::LbmConfig& c = scene.fluid.lbm;
+    std::string faces_lbm = "fluid: lbm (D3Q19), collision " + lbm::to_string(c.collision) +
+                            ", precision " + lbm::to_string(c.precision) + ", faces:";
+    for (int f = 0; f < 6; ++f)
+      faces_lbm += std::string(" ") + lbm::kFaceNames[f] + " " + lbm::to_string(c.faces[f].kind);
+    line(faces_lbm);
+    std::string described = c.describe();
+    if (!described.empty() && described.back() == '\n') described.pop_back();
+    line(described);
+    for (const std::string& w : c.warnings()) line("warning: " + w);
+  } else {
+    line("fluid: " + std::string(flow_model_name(scene.fluid.model)) +
+         " (prescribed), max |u| = " + format_number(scene.fluid.max_speed(d)) +
+         " m/s = " + brief(units.velocity_to_lattice(scene.fluid.max_speed(d))) + " dx/dt");
+  }
   line("modules: lbm " + yes_no(plan.lbm) + "  dem " + yes_no(plan.dem) + "  fluid-particle " +
        yes_no(plan.fluid_particle_coupling) + "  solute-particle " +
        yes_no(plan.solute_particle_coupling) + "  rwm " + yes_no(plan.rwm) +
@@ -117,6 +141,7 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
   std::string fields;
   if (scene.output.write_concentration) fields += " concentration";
   if (scene.output.write_velocity) fields += " velocity";
+  if (scene.output.write_density) fields += " density";
   line("output: " + scene.output.dir.string() + "/  fields:" + (fields.empty() ? " none" : fields) +
        "  particles: " +
        (scene.output.particles_enabled
@@ -125,6 +150,12 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
                    : std::string("all"))
             : std::string("off")));
   line("        " + plan.schedule.describe());
+  if (scene.output.render) {
+    const auto& r = scene.output.render_settings;
+    line("        snapshots every " + std::to_string(r.every) + " steps, " +
+         std::to_string(r.width) + " x " + std::to_string(r.height) + " px" +
+         (r.movie ? ", movie at the end" : ""));
+  }
   line("memory estimate: " + format_bytes(plan.memory_bytes));
   for (const auto& [what, bytes] : plan.memory) line("  " + what + ": " + format_bytes(bytes));
   return text;

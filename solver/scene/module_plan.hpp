@@ -13,7 +13,7 @@ namespace rwmi::scene {
 
 struct ModulePlan {
   // A prescribed flow (zero, constant, analytic) skips lbm; no particles skips dem and both
-  // couplings; no solute skips rwm. Only rwm exists in this version.
+  // couplings; no solute skips rwm. dem and the couplings arrive later.
   bool lbm = false;
   bool dem = false;
   bool fluid_particle_coupling = false;

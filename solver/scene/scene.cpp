@@ -23,6 +23,8 @@ double FluidConfig::max_speed(const DomainConfig& domain) const {
       return std::abs(max_velocity);
     case FlowModel::kShear:  // u = rate (s - centre): largest at the walls
       return std::abs(shear_rate) * 0.5 * (domain.max[wall_axis] - domain.min[wall_axis]);
+    case FlowModel::kLbm:  // the largest velocity expected (given or estimated by the solver)
+      return lbm.expected_lattice_velocity() * lbm.units.dx / lbm.units.dt;
   }
   return 0.0;
 }
@@ -47,6 +49,8 @@ const char* flow_model_name(FlowModel model) {
       return "poiseuille";
     case FlowModel::kShear:
       return "shear";
+    case FlowModel::kLbm:
+      return "lbm";
   }
   return "?";
 }

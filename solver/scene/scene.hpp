@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/common/vec.hpp"
+#include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_domain.hpp"
+#include "vis/render_settings.hpp"
 
 namespace rwmi::scene {
 
@@ -29,9 +31,8 @@ struct DomainConfig {
   SoluteDomain solute_domain() const;  // the box and faces in rwm's form
 };
 
-// Prescribed flow fields. A lattice-Boltzmann flow ("lbm") arrives with a later issue; it will
-// add a model here and a module to the plan.
-enum class FlowModel { kZero, kConstant, kPoiseuille, kShear };
+// Prescribed flow fields, or the D3Q19 lattice Boltzmann solver (kLbm, solver/lbm).
+enum class FlowModel { kZero, kConstant, kPoiseuille, kShear, kLbm };
 
 struct FluidConfig {
   FlowModel model = FlowModel::kZero;
@@ -43,6 +44,8 @@ struct FluidConfig {
   int wall_axis = 2;
   double max_velocity = 0.0;                                  // [m/s]
   double shear_rate = 0.0;                                    // [1/s]
+  // lbm: the solver's configuration (SI), validated; faces mapped from fluid.boundaries.
+  lbm::LbmConfig lbm;
   double max_speed(const struct DomainConfig& domain) const;  // largest |u| in the domain [m/s]
 };
 
@@ -81,6 +84,10 @@ struct OutputConfig {
   bool write_velocity = false;
   bool particles_enabled = true;
   long long particles_subsample = 0;  // 0 = all particles
+  bool write_density = false;         // lbm only
+  // output.render: in-situ snapshots (off unless the section is present).
+  bool render = false;
+  vis::RenderSettings render_settings;
 };
 
 struct NumericsConfig {

@@ -32,18 +32,20 @@ SceneOutput::SceneOutput(const Scene& scene, fs::path dir, const NodeGrid& grid,
                          const VelocitySampler& sampler)
     : write_concentration_(scene.output.write_concentration),
       write_velocity_(scene.output.write_velocity),
+      write_density_(scene.output.write_density),
       write_particles_(scene.output.particles_enabled),
       subsample_(scene.output.particles_subsample),
       width_(std::max(6, digits(scene.numerics.steps))),
       dir_(std::move(dir)),
       fields_pvd_(dir_ / "fields.pvd"),
       particles_pvd_(dir_ / "solute.pvd") {
-  write_fields_ = write_concentration_ || write_velocity_;
+  lbm_ = scene.fluid.model == FlowModel::kLbm;
+  write_fields_ = write_concentration_ || write_velocity_ || write_density_;
   fs::create_directories(dir_);
   geometry_.lo = grid.lo;
   geometry_.dx = grid.dx;
   geometry_.cells = {grid.n[0], grid.n[1], grid.n[2]};
-  if (write_velocity_) {
+  if (write_velocity_ && !lbm_) {
     const auto nodes = static_cast<index_t>(grid.node_count());
     ux_.resize(nodes);
     uy_.resize(nodes);
@@ -61,12 +63,18 @@ SceneOutput::SceneOutput(const Scene& scene, fs::path dir, const NodeGrid& grid,
 }
 
 void SceneOutput::write(long long step, double time_s, const SoluteParticles& particles,
-                        const std::vector<double>& concentration) {
+                        const std::vector<double>& concentration, const FluidFields& fluid) {
   if (write_fields_) {
     std::vector<io::NodeField> fields;
     if (write_concentration_)
       fields.push_back(io::NodeField::scalar("concentration", "kg/m^3", concentration));
-    if (write_velocity_) fields.push_back(io::NodeField::vector3("velocity", "m/s", ux_, uy_, uz_));
+    if (write_density_ && fluid.density)
+      fields.push_back(io::NodeField::scalar("density", "kg/m^3", *fluid.density));
+    if (write_velocity_ && lbm_ && fluid.velocity)
+      fields.push_back(io::NodeField::vector3("velocity", "m/s", (*fluid.velocity)[0],
+                                              (*fluid.velocity)[1], (*fluid.velocity)[2]));
+    else if (write_velocity_ && !lbm_)
+      fields.push_back(io::NodeField::vector3("velocity", "m/s", ux_, uy_, uz_));
     const std::string name = series_file("fields", step, width_, "vti");
     io::write_vti(dir_ / name, geometry_, fields, time_s);
     fields_pvd_.add(time_s, name);

@@ -3,6 +3,7 @@
 // velocity of the prescribed flow), one .vtp of the solute particles (optionally a fixed
 // subsample), and a .pvd collection per series rewritten after every file. All files are
 // written under temporary names and renamed (solver/io).
+#include <array>
 #include <filesystem>
 #include <vector>
 
@@ -15,15 +16,22 @@
 
 namespace rwmi::scene {
 
+// The lattice Boltzmann fields of one output step (SI, owned by the solver).
+struct FluidFields {
+  const std::vector<double>* density = nullptr;                 // kg/m^3
+  const std::array<std::vector<double>, 3>* velocity = nullptr;  // m/s
+};
+
 class SceneOutput {
  public:
   // Creates the output folder. `sampler` gives the velocity written on the nodes.
   SceneOutput(const Scene& scene, std::filesystem::path dir, const NodeGrid& grid,
               const VelocitySampler& sampler);
 
-  // Writes the files of one output step. `concentration` is used when concentration is written.
+  // Writes the files of one output step. `concentration` is used when concentration is written;
+  // `fluid` (lbm scenes) gives the density and the velocity written instead of the prescribed one.
   void write(long long step, double time_s, const SoluteParticles& particles,
-             const std::vector<double>& concentration);
+             const std::vector<double>& concentration, const FluidFields& fluid = {});
 
   const std::filesystem::path& dir() const { return dir_; }
   long long files_written() const { return files_written_; }
@@ -31,7 +39,8 @@ class SceneOutput {
                                  const std::string& extension);
 
  private:
-  bool write_fields_, write_concentration_, write_velocity_, write_particles_;
+  bool write_fields_, write_concentration_, write_velocity_, write_density_, write_particles_;
+  bool lbm_;
   long long subsample_;
   int width_;
   std::filesystem::path dir_;

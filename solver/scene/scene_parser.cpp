@@ -1,5 +1,6 @@
 #include "solver/scene/scene_parser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -123,11 +124,102 @@ DomainConfig read_domain(const json& value) {
   return d;
 }
 
+// --- lattice Boltzmann fluid ----------------------------------------------------------------
+
+const std::vector<std::string> kLbmFaceKinds = {"periodic", "no_slip", "moving_wall",
+                                                "velocity_inlet", "pressure_outlet"};
+
+// fluid.boundaries.<face>: a kind string or {kind, velocity, pressure}. Default for a face that
+// is not given: periodic where the solute face (domain.boundaries) is periodic, else no_slip.
+// The fluid face is periodic exactly when the solute face is (both fields share one torus).
+lbm::FaceBoundary read_lbm_face(const json* value, int face, const DomainConfig& d) {
+  const std::string path = std::string("fluid.boundaries.") + lbm::kFaceNames[face];
+  const bool solute_periodic = d.faces[face] == FaceBoundary::kPeriodic;
+  lbm::FaceBoundary b;
+  b.kind = solute_periodic ? lbm::BoundaryKind::kPeriodic : lbm::BoundaryKind::kNoSlip;
+  if (value) {
+    if (value->is_string()) {
+      const json wrapped = {{"kind", *value}};
+      b.kind = lbm::parse_boundary_kind(
+          path, JsonObject(wrapped, path, {"kind"}).choice("kind", kLbmFaceKinds));
+    } else {
+      JsonObject o(*value, path, {"kind", "velocity", "pressure"});
+      b.kind = lbm::parse_boundary_kind(path + ".kind", o.choice("kind", kLbmFaceKinds));
+      b.velocity = o.vec3_or("velocity", Vec3::Zero(), Range::any("m/s"));
+      b.pressure = o.number_or("pressure", 0.0, Range::any("Pa"));
+    }
+  }
+  if ((b.kind == lbm::BoundaryKind::kPeriodic) != solute_periodic)
+    throw InputError(path, "\"" + lbm::to_string(b.kind) + "\"",
+                     solute_periodic ? "\"periodic\": domain.boundaries makes this face periodic"
+                                     : "a wall, inlet or outlet (not \"periodic\"): "
+                                       "domain.boundaries makes this face non-periodic");
+  return b;
+}
+
+lbm::LbmConfig read_lbm_fluid(const json& value, const DomainConfig& d) {
+  JsonObject o(value, "fluid",
+               {"model", "viscosity", "density", "body_force", "initial_velocity",
+                "expected_velocity", "boundaries"});
+  lbm::LbmConfig c;
+  c.cells = d.cells;
+  c.units.dx = d.dx;
+  c.viscosity = o.number_or("viscosity", 1e-6, Range::positive("m^2/s"));
+  c.units.rho = o.number_or("density", 1000.0, Range::positive("kg/m^3"));
+  c.body_acceleration = o.vec3_or("body_force", Vec3::Zero(), Range::any("m/s^2"));
+  c.initial_velocity = o.vec3_or("initial_velocity", Vec3::Zero(), Range::any("m/s"));
+  c.expected_velocity = o.number_or("expected_velocity", 0.0, Range::non_negative("m/s"));
+  std::vector<std::string> face_keys(std::begin(lbm::kFaceNames), std::end(lbm::kFaceNames));
+  const json empty = json::object();
+  const json& faces = o.has("boundaries") ? value.at("boundaries") : empty;
+  JsonObject fo(faces, "fluid.boundaries", face_keys);
+  for (int f = 0; f < 6; ++f)
+    c.faces[f] = read_lbm_face(fo.has(face_keys[f]) ? &faces.at(face_keys[f]) : nullptr, f, d);
+  return c;
+}
+
+// The lbm keys of `numerics` (collision, precision, ...); then LbmConfig::validate(). The
+// collision operator, when not given, is chosen from tau: TRT (exact walls) for tau >= 0.55,
+// the regularized operator (stable near tau = 1/2) below (docs/lbm.md, stability guidance).
+void finish_lbm(const json& numerics, Scene& scene) {
+  if (scene.fluid.model != FlowModel::kLbm) {
+    for (const char* key :
+         {"collision", "trt_magic", "smagorinsky", "precision", "streaming", "mach_limit"})
+      if (numerics.is_object() && numerics.contains(key))
+        throw InputError(std::string("numerics.") + key, show(numerics.at(key)),
+                         "no such key unless fluid.model = \"lbm\" (it sets the fluid solver)");
+    return;
+  }
+  lbm::LbmConfig& c = scene.fluid.lbm;
+  c.units.dt = scene.numerics.dt;
+  JsonObject o(numerics, "numerics",
+               {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
+                "precision", "streaming", "mach_limit"});
+  if (o.has("collision"))
+    c.collision = lbm::parse_collision(
+        "numerics.collision", o.choice("collision", {"bgk", "trt", "regularized", "auto"}) ==
+                                      "auto"
+                                  ? (c.tau() >= 0.55 ? "trt" : "regularized")
+                                  : o.string("collision"));
+  else
+    c.collision = c.tau() >= 0.55 ? lbm::Collision::kTrt : lbm::Collision::kRegularized;
+  c.trt_magic = o.number_or("trt_magic", 3.0 / 16.0, Range::between(0, 10, ""));
+  c.smagorinsky = o.number_or("smagorinsky", 0.0, Range::between(0, 1, ""));
+  c.precision =
+      lbm::parse_precision("numerics.precision", o.choice_or("precision", "double",
+                                                             {"float", "double"}));
+  c.streaming = o.choice_or("streaming", "fast", {"fast", "reference"}) == "fast"
+                    ? lbm::Streaming::kFast
+                    : lbm::Streaming::kReference;
+  c.mach_limit = o.number_or("mach_limit", 0.5, Range::between(0, 2, ""));
+  c.validate();
+}
+
 // --- fluid ----------------------------------------------------------------------------------
 
 FluidConfig read_fluid(const json& value, const DomainConfig& domain) {
   FluidConfig f;
-  const std::vector<std::string> models = {"zero", "constant", "poiseuille", "shear"};
+  const std::vector<std::string> models = {"zero", "constant", "poiseuille", "shear", "lbm"};
   std::string model = "zero";
   if (value.is_object() && value.contains("model")) {
     const json only_model = {{"model", value.at("model")}};
@@ -137,6 +229,11 @@ FluidConfig read_fluid(const json& value, const DomainConfig& domain) {
   if (model == "constant") keys.push_back("velocity");
   if (model == "poiseuille") keys.insert(keys.end(), {"flow_axis", "wall_axis", "max_velocity"});
   if (model == "shear") keys.insert(keys.end(), {"flow_axis", "wall_axis", "shear_rate"});
+  if (model == "lbm") {
+    f.model = FlowModel::kLbm;
+    f.lbm = read_lbm_fluid(value, domain);
+    return f;
+  }
   JsonObject o(value, "fluid", keys);
   if (model == "zero") f.model = FlowModel::kZero;
   if (model == "constant") {
@@ -308,7 +405,9 @@ SoluteConfig read_solute(const json& value, const DomainConfig& d, const fs::pat
 // --- numerics and output --------------------------------------------------------------------
 
 NumericsConfig read_numerics(const json& value) {
-  JsonObject o(value, "numerics", {"dt", "end_time", "steps", "threads"});
+  JsonObject o(value, "numerics",
+               {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
+                "precision", "streaming", "mach_limit"});
   NumericsConfig n;
   n.dt = o.number("dt", Range::positive("s"));
   if (o.has("end_time") == o.has("steps"))
@@ -336,7 +435,8 @@ NumericsConfig read_numerics(const json& value) {
 }
 
 OutputConfig read_output(const json& value, const Scene& scene) {
-  JsonObject o(value, "output", {"dir", "every_steps", "every_time", "fields", "particles"});
+  JsonObject o(value, "output",
+               {"dir", "every_steps", "every_time", "fields", "particles", "render"});
   OutputConfig out;
   out.dir = o.string_or("dir", "out");
   if (out.dir.empty()) throw InputError("output.dir", "\"\"", "a folder name");
@@ -354,21 +454,27 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   }
   const bool solute = scene.solute.enabled;
   const bool flow = scene.fluid.model != FlowModel::kZero;
+  const bool lbm = scene.fluid.model == FlowModel::kLbm;
   out.write_concentration = solute;
   out.write_velocity = flow;
+  out.write_density = lbm;
   if (o.has("fields")) {
     const json& fields = value.at("fields");
-    const std::vector<std::string> names = {"concentration", "velocity"};
+    std::vector<std::string> names = {"concentration", "velocity"};
+    if (lbm) names.push_back("density");
     if (!fields.is_array())
       throw InputError("output.fields", show(fields), "an array of field names, " + one_of(names));
-    out.write_concentration = out.write_velocity = false;
+    out.write_concentration = out.write_velocity = out.write_density = false;
     for (size_t i = 0; i < fields.size(); ++i) {
       const std::string path = "output.fields[" + std::to_string(i) + "]";
       const json& f = fields[i];
-      if (!f.is_string() || (f != "concentration" && f != "velocity"))
+      if (!f.is_string() || std::find(names.begin(), names.end(), f.get<std::string>()) ==
+                                names.end())
         throw InputError(path, show(f),
-                         one_of(names) + " (density and solid arrive with the LBM module)");
-      bool& flag = f == "concentration" ? out.write_concentration : out.write_velocity;
+                         one_of(names) + (lbm ? "" : " (density needs fluid.model = \"lbm\")"));
+      bool& flag = f == "concentration" ? out.write_concentration
+                   : f == "velocity"    ? out.write_velocity
+                                        : out.write_density;
       if (flag) throw InputError(path, show(f), "each field at most once");
       flag = true;
     }
@@ -382,6 +488,16 @@ OutputConfig read_output(const json& value, const Scene& scene) {
     out.particles_subsample = p.integer_or("subsample", 0, 0, kMaxParticles);
   }
   out.particles_enabled = out.particles_enabled && solute;
+  if (o.has("render")) {
+    // `true` = all defaults, `false` = off, an object = vis::parse_render_settings (docs/vis.md).
+    const json& render = value.at("render");
+    if (render.is_boolean()) {
+      out.render = render.get<bool>();
+    } else {
+      out.render_settings = vis::parse_render_settings(render, "output.render");
+      out.render = out.render_settings.enabled;
+    }
+  }
   return out;
 }
 
@@ -460,6 +576,7 @@ Scene build_scene(const json& value, const fs::path& base_dir) {
   if (top.has("particles")) read_particles(value.at("particles"));
   if (top.has("solute")) scene.solute = read_solute(value.at("solute"), scene.domain, base_dir);
   scene.numerics = read_numerics(top.raw("numerics"));
+  finish_lbm(value.at("numerics"), scene);
   scene.output = read_output(top.has("output") ? value.at("output") : json::object(), scene);
   return scene;
 }

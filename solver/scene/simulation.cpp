@@ -6,10 +6,13 @@
 #include "solver/common/parallel.hpp"
 #include "solver/common/progress.hpp"
 #include "solver/common/timer.hpp"
+#include "solver/coupling/fluid_solute.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_sources.hpp"
 #include "solver/scene/scene_output.hpp"
+#include "vis/movie.hpp"
+#include "vis/snapshot.hpp"
 
 namespace rwmi::scene {
 
@@ -29,6 +32,8 @@ VelocitySampler make_sampler(const Scene& scene) {
     case FlowModel::kShear:
       return UniformShear{f.wall_axis, f.flow_axis, f.shear_rate,
                           0.5 * (d.min[f.wall_axis] + d.max[f.wall_axis])};
+    case FlowModel::kLbm:  // replaced by the lattice sampler once the solver exists
+      return ZeroFlow{};
   }
   return ZeroFlow{};
 }
@@ -41,7 +46,16 @@ Simulation::Simulation(const Scene& scene)
   walk_.diffusion = scene.solute.diffusion;
   walk_.dt = scene.numerics.dt;
   walk_.seed = scene.solute.seed;
+  if (scene.fluid.model == FlowModel::kLbm) {
+    fluid_ = lbm::LbmSolver::create(scene.fluid.lbm);
+    if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
+  }
   inject_sources();
+}
+
+FluidFields Simulation::fluid_fields() {
+  if (!fluid_) return {};
+  return {&fluid_->density_si(), &fluid_->velocity_si()};
 }
 
 void Simulation::inject_sources() {
@@ -75,6 +89,13 @@ void Simulation::inject_sources() {
 }
 
 void Simulation::advance() {
+  if (fluid_) {
+    Stopwatch clock;
+    fluid_->step();  // NumericalError (exit 3) from the guard
+    // The velocity of the new step, computed once (cached by the solver) and only when needed.
+    if (scene_.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
+    fluid_wall_s_ += clock.seconds();
+  }
   if (scene_.solute.enabled)
     random_walk_step(particles_, sampler_, domain_, walk_, static_cast<std::uint64_t>(step_),
                      ledger_);
@@ -115,6 +136,19 @@ std::string RunSummary::text() const {
                 steps, format_number(simulated_time_s).c_str(), wall_s, walk_wall_s, output_wall_s,
                 steps_per_s(), particle_steps_per_s() / 1e6, threads, outputs);
   out += line;
+  if (fluid_wall_s > 0) {
+    std::snprintf(line, sizeof line, "fluid (lbm): %.3f s, %.1f steps/s\n", fluid_wall_s,
+                  steps / fluid_wall_s);
+    out += line;
+  }
+  if (frames > 0) {
+    std::snprintf(line, sizeof line,
+                  "render: %lld snapshot(s) in %.3f s (%.0f ms per frame incl. movie), %.1f%% of "
+                  "the run time%s%s\n",
+                  frames, render_wall_s, 1e3 * render_wall_s / frames, render_share() * 100,
+                  movie.empty() ? "" : ", movie ", movie.c_str());
+    out += line;
+  }
   out += "solute ledger: " + ledger.summary() + "\n";
   return out;
 }
@@ -127,6 +161,11 @@ nlohmann::json RunSummary::to_json() const {
           {"wall_time_s", wall_s},
           {"walk_wall_time_s", walk_wall_s},
           {"output_wall_time_s", output_wall_s},
+          {"fluid_wall_time_s", fluid_wall_s},
+          {"render_wall_time_s", render_wall_s},
+          {"render_share", render_share()},
+          {"snapshots", frames},
+          {"movie", movie},
           {"particle_steps", particle_steps},
           {"particle_steps_per_s", particle_steps_per_s()},
           {"steps_per_s", steps_per_s()},
@@ -155,27 +194,68 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.threads = thread_count();
 
   static const std::vector<double> kNoField;
+  const std::vector<double>* binned = nullptr;  // concentration binned at the current step
+  long long binned_step = -1;
+  auto concentration = [&]() -> const std::vector<double>& {
+    if (!plan.bin_concentration && !scene.solute.enabled) return kNoField;
+    if (binned_step != sim.step()) binned = &sim.bin_concentration();
+    binned_step = sim.step();
+    return *binned;
+  };
   auto write_output = [&]() {
     Stopwatch clock;
     sim.check_state();
-    const auto& c = plan.bin_concentration ? sim.bin_concentration() : kNoField;
-    output.write(sim.step(), sim.time(), sim.particles(), c);
+    const auto& c = plan.bin_concentration ? concentration() : kNoField;
+    output.write(sim.step(), sim.time(), sim.particles(), c, sim.fluid_fields());
     ++summary.outputs;
     summary.output_wall_s += clock.seconds();
   };
 
+  // In-situ snapshots (vis/): the solver's arrays are wrapped, not copied, nor read back.
+  std::unique_ptr<vis::SnapshotRenderer> snapshots;
+  if (scene.output.render)
+    snapshots = std::make_unique<vis::SnapshotRenderer>(
+        scene.output.render_settings,
+        vis::GridGeometry{sim.grid().n, sim.grid().lo, sim.grid().dx}, dir.string());
+  auto render = [&]() {
+    if (!snapshots || !snapshots->due(static_cast<long>(sim.step()))) return;
+    Stopwatch clock;
+    vis::Frame frame;
+    frame.step = static_cast<long>(sim.step());
+    frame.time = sim.time();
+    if (scene.solute.enabled) frame.concentration = vis::FieldView(concentration());
+    const FluidFields fluid = sim.fluid_fields();
+    if (fluid.velocity)
+      frame.velocity = {vis::FieldView((*fluid.velocity)[0]), vis::FieldView((*fluid.velocity)[1]),
+                        vis::FieldView((*fluid.velocity)[2])};
+    const SoluteParticles& p = sim.particles();
+    frame.solute = {p.x.data(), p.y.data(), p.z.data(), p.size()};
+    snapshots->write(frame);
+    ++summary.frames;
+    summary.render_wall_s += clock.seconds();
+  };
+
   write_output();
+  render();
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,
                             options.log ? options.log : stderr, options.progress_interval_s);
   for (long long step = 1; step <= scene.numerics.steps; ++step) {
     Stopwatch clock;
     summary.particle_steps += static_cast<double>(sim.particles().size());
+    const double fluid_before = sim.fluid_wall_s();
     sim.advance();
-    summary.walk_wall_s += clock.seconds();
+    summary.walk_wall_s += clock.seconds() - (sim.fluid_wall_s() - fluid_before);
     if (plan.schedule.writes_at(step)) write_output();
+    render();
     if (options.log) progress.update(step);
   }
   if (options.log) progress.finish();
+  if (snapshots && summary.frames > 0 && scene.output.render_settings.movie) {
+    Stopwatch clock;
+    summary.movie = vis::encode_movie(dir.string(), scene.output.render_settings.fps).path;
+    summary.render_wall_s += clock.seconds();
+  }
+  summary.fluid_wall_s = sim.fluid_wall_s();
 
   summary.steps = scene.numerics.steps;
   summary.simulated_time_s = sim.time();

@@ -1,16 +1,19 @@
 #pragma once
-// The time loop of a scene (DESIGN.md, "One time step"). This version runs the random-walk
-// solute in a prescribed flow: move the solute (Eq. 2) and apply the domain boundaries every
-// step; on output steps only, bin the concentration (Eq. 16), write the files, and check the
-// solute ledger exactly.
+// The time loop of a scene (DESIGN.md, "One time step"): with fluid.model = "lbm", one lattice
+// Boltzmann step first (paper §2.3), then its SI velocity becomes the random walk's trilinear
+// sampler (solver/coupling); else the prescribed flow. Then move the solute (Eq. 2) and apply
+// the domain boundaries every step; on output steps only, bin the concentration (Eq. 16), write
+// the files and snapshots, and check the solute ledger exactly.
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "solver/lbm/lbm_solver.hpp"
 #include "solver/rwm/node_grid.hpp"
 #include "solver/rwm/random_walk.hpp"
 #include "solver/rwm/solute_domain.hpp"
@@ -19,6 +22,7 @@
 #include "solver/rwm/velocity_samplers.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/scene.hpp"
+#include "solver/scene/scene_output.hpp"
 
 namespace rwmi::scene {
 
@@ -34,6 +38,10 @@ struct RunSummary {
   double simulated_time_s = 0.0;
   double wall_s = 0.0;          // whole run, including setup and output
   double walk_wall_s = 0.0;     // the random-walk steps only
+  double fluid_wall_s = 0.0;    // the lattice Boltzmann steps (lbm scenes)
+  double render_wall_s = 0.0;   // in-situ snapshots and the movie
+  long long frames = 0;         // snapshots written
+  std::string movie;            // the movie file, when one was encoded
   double output_wall_s = 0.0;   // binning and writing
   double particle_steps = 0.0;  // sum over steps of the particles moved
   long long outputs = 0;
@@ -42,6 +50,7 @@ struct RunSummary {
 
   double particle_steps_per_s() const { return walk_wall_s > 0 ? particle_steps / walk_wall_s : 0; }
   double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0; }
+  double render_share() const { return wall_s > 0 ? render_wall_s / wall_s : 0; }
   std::string text() const;  // the final summary lines
   nlohmann::json to_json() const;
 };
@@ -55,10 +64,15 @@ class Simulation {
   const SoluteLedger& ledger() const { return ledger_; }
   const NodeGrid& grid() const { return grid_; }
   const VelocitySampler& sampler() const { return sampler_; }
+  // The lattice Boltzmann solver (null unless fluid.model = "lbm").
+  lbm::LbmSolver* fluid() const { return fluid_.get(); }
+  // Its SI density and velocity for output (empty unless lbm; cached by the solver per step).
+  FluidFields fluid_fields();
   long long step() const { return step_; }
   double time() const { return static_cast<double>(step_) * scene_.numerics.dt; }
 
-  void advance();  // one time step
+  void advance();  // one time step: lbm (if any), then the solute
+  double fluid_wall_s() const { return fluid_wall_s_; }
   // Concentration (kg/m^3) on the nodes, Eq. 16, with the scene's binning.
   const std::vector<double>& bin_concentration();
   // Throws NumericalError unless injected = present + left + removed, and when a particle
@@ -72,6 +86,8 @@ class Simulation {
   SoluteDomain domain_;
   NodeGrid grid_;
   VelocitySampler sampler_;
+  std::unique_ptr<lbm::LbmSolver> fluid_;
+  double fluid_wall_s_ = 0.0;
   RandomWalkParams walk_;
   SoluteParticles particles_;
   SoluteLedger ledger_;

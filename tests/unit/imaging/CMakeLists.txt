@@ -11,3 +11,6 @@ rwmi_add_test(imaging_test_metaball_imaging SOURCES test_metaball_imaging.cpp
 foreach(t imaging_test_shape_features imaging_test_metaball_imaging)
   target_compile_definitions(${t} PRIVATE RWMI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endforeach()
+# Search tool for particle C's parameters (docs/shapes.md); not a test, not built by default.
+add_executable(imaging_tool_search_c EXCLUDE_FROM_ALL tools/search_particle_c.cpp)
+target_link_libraries(imaging_tool_search_c PRIVATE rwmi::imaging)

@@ -35,12 +35,33 @@ TEST(MetaballImaging, StanfordBunnyWithFortyPoints) {
   ASSERT_EQ(repair.boundary_edges_after, 0);
   ImagingOptions opt;
   opt.control_points = 40;
+  // 1500 surface samples (~9 per fitted parameter) fit as well as the default 3000 (mean 1.79%
+  // vs 1.93% of D_eq) in ~3.6 s instead of ~14 s CPU; the errors are still measured on 1500
+  // samples of each surface, both ways.
+  opt.surface_samples = 1500;
   const ImagingResult r = metaball_imaging(closed, opt);
   std::printf("bunny: %zu points  mean %.3f%%  max %.3f%%  volume %.3f%% of D_eq %.4g\n",
               r.shape.size(), 100 * r.mean_distance, 100 * r.max_distance, 100 * r.volume_error(),
               r.equivalent_diameter);
   EXPECT_LE(r.shape.size(), 40u);
   EXPECT_LE(r.mean_distance, 0.02);
+  EXPECT_LE(r.volume_error(), 0.03);
+}
+
+TEST(MetaballImaging, StanfordBunnyWithEightPointsKeepsItsVolume) {
+  // Few points: dropping detached points removes a sizeable share of the volume, which the
+  // final common weight factor must be free to restore (it was capped at ±20%, which left 8.6%).
+  const auto closed = repair_surface_mesh(
+      read_surface_mesh(std::string(RWMI_DATA_DIR) + "/meshes/bunny.ply"), nullptr);
+  ImagingOptions opt;
+  opt.control_points = 8;
+  opt.surface_samples = 1000;
+  const ImagingResult r = metaball_imaging(closed, opt);
+  std::printf("bunny, 8 requested: %zu points  mean %.3f%%  max %.3f%%  volume %.3f%%\n",
+              r.shape.size(), 100 * r.mean_distance, 100 * r.max_distance, 100 * r.volume_error());
+  EXPECT_LE(r.shape.size(), 8u);
+  // The volume correction bisects the weight factor to 30 halvings on the coarse quadrature
+  // (~1e-3); 3% is the volume tolerance.
   EXPECT_LE(r.volume_error(), 0.03);
 }
 

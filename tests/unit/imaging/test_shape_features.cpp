@@ -78,11 +78,10 @@ TEST(ShapeFeatures, ParticlesReproduceTable1) {
   expect_row({"B", 0.97, 0.98, 0.92, 0.73, 93.28}, 0.02, 0.03);
 }
 
-TEST(ShapeFeatures, ParticleCIsCloseToTable1) {
-  // A planar 4-point rectangle of equal weights ties D_ns to CSF more tightly than the paper's
-  // particle C does (docs/shapes.md): the best spacing reaches CSF 0.700 (table 0.68) with
-  // A_m 98.8 (table 95.89, +3.0%). Asserted with the achieved margins, 0.021 and 3.1%.
-  expect_row({"C", 0.98, 0.99, 0.91, 0.68, 95.89}, 0.021, 0.031);
+TEST(ShapeFeatures, ParticleCReproducesTable1) {
+  // 4 points on a rectangle with unequal diagonal-pair weights (docs/shapes.md, found by
+  // tests/unit/imaging/tools/search_particle_c.cpp); the tolerances.
+  expect_row({"C", 0.98, 0.99, 0.91, 0.68, 95.89}, 0.02, 0.03);
 }
 
 TEST(ShapeFeatures, ParticleDIsRealistic) {
