@@ -252,6 +252,31 @@ ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& o
       fit_metaball(shape, surface, fit);
     }
   }
+  // Pruning: a control point whose removal does not worsen the two-way mean surface distance
+  // (on a 500-sample subset, by more than 0.5%) carries a blob, a void or nothing; drop it.
+  {
+    auto two_way_mean = [&](const Metaball& m) {
+      double sum = 0.0;
+      std::size_t count = 0;
+      for (std::size_t p = 0; p < surface.size(); p += 3)
+        sum += std::abs(signed_distance(m, surface[p])), ++count;
+      for (const SurfaceSample& s : sample_surface(m, 500)) {
+        double q[3] = {s.point.x(), s.point.y(), s.point.z()};
+        sum += std::abs(distance->EvaluateFunction(q)), ++count;
+      }
+      return sum / count;
+    };
+    double current = two_way_mean(shape);
+    for (std::size_t i = shape.size(); i-- > 0 && shape.size() > 1;) {
+      std::vector<Vec3> c = shape.centres();
+      std::vector<double> k = shape.weights();
+      c.erase(c.begin() + static_cast<long>(i));
+      k.erase(k.begin() + static_cast<long>(i));
+      const Metaball candidate(c, k);
+      const double e = two_way_mean(candidate);
+      if (e <= 1.005 * current) shape = candidate, current = std::min(current, e);
+    }
+  }
   // Final volume correction: one common weight factor in [1/2, 2]. Dropping detached points
   // can remove a sizeable part of the volume with few control points (8 points on the bunny
   // lost 8.6% when the factor was limited to ±20%); the factor only scales the fitted shape.

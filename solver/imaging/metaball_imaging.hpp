@@ -11,6 +11,9 @@
 //  3. Refinement: the weights by non-negative least squares of f = 1 on the surface samples,
 //     then positions and weights together by Levenberg–Marquardt on the distance residual
 //     (f − 1)/|∇f| (solver/dem/metaball_fit.hpp).
+//  4. Clean-up: control points carrying detached blobs are dropped, then every point whose
+//     removal does not raise the two-way mean surface distance; one common weight factor in
+//     [1/2, 2] restores the volume.
 // The result is mapped back to the mesh's frame and units.
 #include <vtkSmartPointer.h>
 

@@ -96,6 +96,7 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
   Units units;
   units.dx = d.dx;
   units.dt = n.dt;
+  if (plan.lbm) units.rho = scene.fluid.lbm.units.rho;
   line(units.describe());
   line("lattice: " + std::to_string(d.cells[0]) + " x " + std::to_string(d.cells[1]) + " x " +
        std::to_string(d.cells[2]) + " = " + std::to_string(d.node_count()) + " nodes, domain [" +

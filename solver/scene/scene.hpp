@@ -42,8 +42,8 @@ struct FluidConfig {
   // shear: u_flow(s) = shear_rate * (s - centre), s along wall_axis, centre = mid-domain.
   int flow_axis = 0;
   int wall_axis = 2;
-  double max_velocity = 0.0;                                  // [m/s]
-  double shear_rate = 0.0;                                    // [1/s]
+  double max_velocity = 0.0;  // [m/s]
+  double shear_rate = 0.0;    // [1/s]
   // lbm: the solver's configuration (SI), validated; faces mapped from fluid.boundaries.
   lbm::LbmConfig lbm;
   double max_speed(const struct DomainConfig& domain) const;  // largest |u| in the domain [m/s]

@@ -18,7 +18,7 @@ namespace rwmi::scene {
 
 // The lattice Boltzmann fields of one output step (SI, owned by the solver).
 struct FluidFields {
-  const std::vector<double>* density = nullptr;                 // kg/m^3
+  const std::vector<double>* density = nullptr;                  // kg/m^3
   const std::array<std::vector<double>, 3>* velocity = nullptr;  // m/s
 };
 

@@ -197,17 +197,15 @@ void finish_lbm(const json& numerics, Scene& scene) {
                 "precision", "streaming", "mach_limit"});
   if (o.has("collision"))
     c.collision = lbm::parse_collision(
-        "numerics.collision", o.choice("collision", {"bgk", "trt", "regularized", "auto"}) ==
-                                      "auto"
+        "numerics.collision", o.choice("collision", {"bgk", "trt", "regularized", "auto"}) == "auto"
                                   ? (c.tau() >= 0.55 ? "trt" : "regularized")
                                   : o.string("collision"));
   else
     c.collision = c.tau() >= 0.55 ? lbm::Collision::kTrt : lbm::Collision::kRegularized;
   c.trt_magic = o.number_or("trt_magic", 3.0 / 16.0, Range::between(0, 10, ""));
   c.smagorinsky = o.number_or("smagorinsky", 0.0, Range::between(0, 1, ""));
-  c.precision =
-      lbm::parse_precision("numerics.precision", o.choice_or("precision", "double",
-                                                             {"float", "double"}));
+  c.precision = lbm::parse_precision("numerics.precision",
+                                     o.choice_or("precision", "double", {"float", "double"}));
   c.streaming = o.choice_or("streaming", "fast", {"fast", "reference"}) == "fast"
                     ? lbm::Streaming::kFast
                     : lbm::Streaming::kReference;
@@ -468,8 +466,8 @@ OutputConfig read_output(const json& value, const Scene& scene) {
     for (size_t i = 0; i < fields.size(); ++i) {
       const std::string path = "output.fields[" + std::to_string(i) + "]";
       const json& f = fields[i];
-      if (!f.is_string() || std::find(names.begin(), names.end(), f.get<std::string>()) ==
-                                names.end())
+      if (!f.is_string() ||
+          std::find(names.begin(), names.end(), f.get<std::string>()) == names.end())
         throw InputError(path, show(f),
                          one_of(names) + (lbm ? "" : " (density needs fluid.model = \"lbm\")"));
       bool& flag = f == "concentration" ? out.write_concentration

@@ -215,8 +215,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   std::unique_ptr<vis::SnapshotRenderer> snapshots;
   if (scene.output.render)
     snapshots = std::make_unique<vis::SnapshotRenderer>(
-        scene.output.render_settings,
-        vis::GridGeometry{sim.grid().n, sim.grid().lo, sim.grid().dx}, dir.string());
+        scene.output.render_settings, vis::GridGeometry{sim.grid().n, sim.grid().lo, sim.grid().dx},
+        dir.string());
   auto render = [&]() {
     if (!snapshots || !snapshots->due(static_cast<long>(sim.step()))) return;
     Stopwatch clock;

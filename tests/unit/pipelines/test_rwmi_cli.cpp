@@ -189,3 +189,69 @@ TEST(RwmiCli, OutputDoesNotDependOnTheThreadCount) {
     EXPECT_TRUE(a == b) << name << " differs between 1 and 2 threads";
   }
 }
+
+// A fully periodic lattice Boltzmann box under a body force g = 10 m/s^2 accelerates uniformly,
+// u = g t: with dx = dt = 1e-3 (1 lattice velocity = 1 m/s) Mach = u / c_s passes the guard's
+// limit 0.5 at u = 0.289 m/s, i.e. step 29-30. The outputs at steps 0, 10 and 20 must stay
+// intact and listed by fields.pvd, and the exit code must be 3 with the step and the cell named.
+const char* kLbmBlowUpScene = R"({
+  "domain": {"min": [0, 0, 0], "max": [0.008, 0.008, 0.008], "dx": 1e-3},
+  "fluid": {"model": "lbm", "viscosity": 1e-4, "body_force": [10, 0, 0],
+            "expected_velocity": 0.05},
+  "output": {"dir": "result", "every_steps": 10},
+  "numerics": {"dt": 1e-3, "steps": 100}
+})";
+
+TEST(RwmiCli, LbmBlowUpExits3WithEarlierOutputsIntact) {
+  const fs::path dir = fresh_dir("lbm_blow_up");
+  write_scene(dir, kLbmBlowUpScene);
+  const Result r = rwmi("run scene.json", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("numerical instability at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lbm cell"), std::string::npos) << r.output;
+  for (const char* f : {"fields_000000.vti", "fields_000010.vti", "fields_000020.vti"}) {
+    ASSERT_TRUE(fs::exists(dir / "result" / f)) << f;
+    std::ifstream in(dir / "result" / f);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("</VTKFile>"), std::string::npos) << f << " is truncated";
+    EXPECT_NE(text.find("Name=\"density\""), std::string::npos) << f;
+    EXPECT_NE(text.find("Name=\"velocity\""), std::string::npos) << f;
+  }
+  std::ifstream pvd(dir / "result" / "fields.pvd");
+  const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("fields_000020.vti"), std::string::npos);
+  EXPECT_NE(text.find("</VTKFile>"), std::string::npos);
+}
+
+TEST(RwmiCli, LbmCheckPrintsLatticeNumbersAndBadKeysExit2) {
+  const fs::path dir = fresh_dir("lbm_check");
+  write_scene(dir, kLbmBlowUpScene);
+  const Result ok = rwmi("check scene.json", dir);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  for (const char* text : {"tau = 0.8", "lattice viscosity = 0.1", "Mach = ", "grid Reynolds",
+                           "fluid: lbm (D3Q19), collision trt"})
+    EXPECT_NE(ok.output.find(text), std::string::npos) << text << "\n" << ok.output;
+  const Result bad = rwmi("check scene.json --set fluid.viscosity=-1", dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("fluid.viscosity"), std::string::npos) << bad.output;
+  const Result face = rwmi("check scene.json --set fluid.boundaries.z_lo=\"no_slip\"", dir);
+  EXPECT_EQ(face.exit_code, 2);
+  EXPECT_NE(face.output.find("fluid.boundaries.z_lo"), std::string::npos) << face.output;
+}
+
+// The default scene with fewer particles and steps: snapshots and a movie, no display needed.
+TEST(RwmiCli, DefaultLikeSceneWritesSnapshotsAndMovie) {
+  const fs::path dir = fresh_dir("render");
+  const Result r = rwmi(
+      "run --out result --set solute.sources.0.count=20000 --set numerics.end_time=0.01 "
+      "--set output.render.every=25 --set output.render.size=[160,120]",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("render: 3 snapshot(s)"), std::string::npos) << r.output;
+  for (const char* f : {"frame_00000000.png", "frame_00000025.png", "frame_00000050.png"})
+    EXPECT_GT(fs::file_size(dir / "result" / "snapshots" / f), 1000u) << f;
+  const bool mp4 = fs::exists(dir / "result" / "movie.mp4");
+  const bool ogv = fs::exists(dir / "result" / "movie.ogv");
+  EXPECT_TRUE(mp4 || ogv);
+  EXPECT_GT(fs::file_size(dir / "result" / (mp4 ? "movie.mp4" : "movie.ogv")), 1000u);
+}
