@@ -13,10 +13,20 @@ void emit(LogLevel level, const char* prefix, const std::string& message) {
 }
 }  // namespace
 
-void set_log_level(LogLevel level) { g_level = level; }
-LogLevel log_level() { return g_level; }
-void log_info(const std::string& message) { emit(LogLevel::kInfo, "", message); }
-void log_warning(const std::string& message) { emit(LogLevel::kWarning, "warning: ", message); }
-void log_debug(const std::string& message) { emit(LogLevel::kDebug, "debug: ", message); }
+void set_log_level(LogLevel level) {
+  g_level = level;
+}
+LogLevel log_level() {
+  return g_level;
+}
+void log_info(const std::string& message) {
+  emit(LogLevel::kInfo, "", message);
+}
+void log_warning(const std::string& message) {
+  emit(LogLevel::kWarning, "warning: ", message);
+}
+void log_debug(const std::string& message) {
+  emit(LogLevel::kDebug, "debug: ", message);
+}
 
 }  // namespace rwmi

@@ -16,12 +16,11 @@ using Philox = r123::Philox4x32;
 // Four independent 32-bit words for (seed, id, counter).
 inline std::array<std::uint32_t, 4> philox_words(std::uint64_t seed, std::uint64_t id,
                                                  std::uint64_t counter) {
-  const Philox::key_type key = {{static_cast<std::uint32_t>(seed),
-                                 static_cast<std::uint32_t>(seed >> 32)}};
-  const Philox::ctr_type ctr = {{static_cast<std::uint32_t>(id),
-                                 static_cast<std::uint32_t>(id >> 32),
-                                 static_cast<std::uint32_t>(counter),
-                                 static_cast<std::uint32_t>(counter >> 32)}};
+  const Philox::key_type key = {
+      {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
+  const Philox::ctr_type ctr = {
+      {static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(id >> 32),
+       static_cast<std::uint32_t>(counter), static_cast<std::uint32_t>(counter >> 32)}};
   const Philox::ctr_type out = Philox()(ctr, key);
   return {out[0], out[1], out[2], out[3]};
 }

@@ -6,8 +6,8 @@ namespace rwmi {
 
 std::string Units::describe() const {
   return "units: dx = " + format_number(dx) + " m, dt = " + format_number(dt) +
-         " s, rho = " + format_number(rho) + " kg/m^3 (1 lattice velocity = " +
-         format_number(dx / dt) + " m/s)";
+         " s, rho = " + format_number(rho) +
+         " kg/m^3 (1 lattice velocity = " + format_number(dx / dt) + " m/s)";
 }
 
 }  // namespace rwmi

@@ -121,10 +121,8 @@ TEST(LbmScene, KeysAreValidated) {
       with("\"model\": \"lbm\", \"viscosity\": 1e-6, \"body_force\": [1.5625e-5, 0, 0]",
            "\"model\": \"zero\"");
   EXPECT_EQ(key_of(constant), "(accepted)");
-  EXPECT_EQ(
-      key_of(
-          with("\"steps\": 2000", "\"steps\": 2000, \"precision\": \"float\"").replace(0, 0, "")),
-      "(accepted)");
+  EXPECT_EQ(key_of(with("\"steps\": 2000", "\"steps\": 2000, \"precision\": \"float\"")),
+            "(accepted)");
   std::string c2 = constant;
   c2.replace(c2.find("\"steps\": 2000"), 13, "\"steps\": 2000, \"precision\": \"float\"");
   EXPECT_EQ(key_of(c2), "numerics.precision");
