@@ -20,8 +20,8 @@ enum class Precision { kFloat, kDouble };
 enum class Streaming { kFast, kReference };  // AA in-place pattern | readable two-lattice
 enum class BoundaryKind { kPeriodic, kNoSlip, kMovingWall, kVelocityInlet, kPressureOutlet };
 
-// Faces in the order x_lo, x_hi, y_lo, y_hi, z_lo, z_hi.
-inline constexpr const char* kFaceNames[6] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+// Faces in the order x_min, x_max, y_min, y_max, z_min, z_max.
+inline constexpr const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
 struct FaceBoundary {
   BoundaryKind kind = BoundaryKind::kPeriodic;

@@ -49,7 +49,7 @@ class LbmSolver {
   virtual void set_link_groups(std::vector<LinkGroup> groups) = 0;
   const std::vector<Vec3>& link_momentum() const { return group_momentum_; }
   Vec3 link_force_si(int group) const;
-  // Momentum given to each domain face (x_lo..z_hi) and to the solid-flag surface in the last
+  // Momentum given to each domain face (x_min..z_max) and to the solid-flag surface in the last
   // step, lattice units.
   const std::array<Vec3, 7>& wall_momentum() const { return wall_momentum_; }
 

@@ -75,19 +75,19 @@ TEST(Config, ValidationNamesTheKey) {
   c.units.rho = 0;
   EXPECT_EQ(key_of(c), "fluid.density");
   c = small_box(Streaming::kFast);
-  c.faces[2].kind = BoundaryKind::kNoSlip;             // y_lo wall, y_hi periodic
-  EXPECT_EQ(key_of(c), "fluid.boundaries.y_lo.kind");  // must match periodic y_hi
+  c.faces[2].kind = BoundaryKind::kNoSlip;             // y_min wall, y_max periodic
+  EXPECT_EQ(key_of(c), "fluid.boundaries.y_min.kind");  // must match periodic y_max
   c = small_box(Streaming::kFast);
   c.faces[4].kind = c.faces[5].kind = BoundaryKind::kMovingWall;
   c.faces[5].velocity = Vec3(0, 0, 0.1);  // normal to the wall
-  EXPECT_EQ(key_of(c), "fluid.boundaries.z_hi.velocity");
+  EXPECT_EQ(key_of(c), "fluid.boundaries.z_max.velocity");
   c = small_box(Streaming::kFast);
   c.initial_velocity = Vec3(0.4, 0, 0);  // Mach 0.69 > 0.5
   EXPECT_EQ(key_of(c), "numerics.dt");
   EXPECT_THROW(parse_collision("numerics.collision", "mrt"), InputError);
   EXPECT_EQ(parse_collision("numerics.collision", "trt"), Collision::kTrt);
   EXPECT_EQ(parse_precision("numerics.precision", "float"), Precision::kFloat);
-  EXPECT_THROW(parse_boundary_kind("fluid.boundaries.x_lo.kind", "wall"), InputError);
+  EXPECT_THROW(parse_boundary_kind("fluid.boundaries.x_min.kind", "wall"), InputError);
 }
 
 // The paper's settings: dx = 1e-3 m, dt = 2e-4 s, nu = 1e-6 m^2/s give tau = 0.5006. With a

@@ -234,9 +234,9 @@ TEST(RwmiCli, LbmCheckPrintsLatticeNumbersAndBadKeysExit2) {
   const Result bad = rwmi("check scene.json --set fluid.viscosity=-1", dir);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("fluid.viscosity"), std::string::npos) << bad.output;
-  const Result face = rwmi("check scene.json --set fluid.boundaries.z_lo=\"no_slip\"", dir);
+  const Result face = rwmi("check scene.json --set fluid.boundaries.z_min=\"no_slip\"", dir);
   EXPECT_EQ(face.exit_code, 2);
-  EXPECT_NE(face.output.find("fluid.boundaries.z_lo"), std::string::npos) << face.output;
+  EXPECT_NE(face.output.find("fluid.boundaries.z_min"), std::string::npos) << face.output;
 }
 
 // The default scene with fewer particles and steps: snapshots and a movie, no display needed.

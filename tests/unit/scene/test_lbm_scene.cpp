@@ -110,8 +110,8 @@ TEST(LbmScene, KeysAreValidated) {
   EXPECT_EQ(key_of(with("\"viscosity\": 1e-6", "\"viscosity\": 1e-6, \"visc\": 1")), "fluid.visc");
   // A fluid wall where the solute face is periodic (x): both fields share one torus.
   EXPECT_EQ(
-      key_of(with("\"body_force\"", "\"boundaries\": {\"x_lo\": \"no_slip\"}, \"body_force\"")),
-      "fluid.boundaries.x_lo");
+      key_of(with("\"body_force\"", "\"boundaries\": {\"x_min\": \"no_slip\"}, \"body_force\"")),
+      "fluid.boundaries.x_min");
   EXPECT_EQ(key_of(with("\"steps\": 2000", "\"steps\": 2000, \"collision\": \"mrt\"")),
             "numerics.collision");
   EXPECT_EQ(key_of(with("\"steps\": 2000", "\"steps\": 2000, \"mach_limit\": 5")),
