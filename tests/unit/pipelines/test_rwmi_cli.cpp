@@ -156,7 +156,7 @@ TEST(RwmiCli, CheckPrintsThePlanAndWritesNothing) {
 
   const Result d = rwmi("check", dir);  // the embedded default scene
   ASSERT_EQ(d.exit_code, 0) << d.output;
-  EXPECT_TRUE(has(d.output, "1000000 particles")) << d.output;
+  EXPECT_TRUE(has(d.output, "10000000 particles")) << d.output;
   EXPECT_TRUE(has(d.output, "11 outputs")) << d.output;
   EXPECT_EQ(file_count(dir), 1u);
 }

@@ -63,15 +63,15 @@ TEST(OutputSchedule, EveryTimeTakesTheFirstStepAtOrAfterEachMultiple) {
   const OutputSchedule s(10, 2e-4, 0, 5e-4);
   EXPECT_EQ(writing_steps(s), (std::vector<long long>{0, 3, 5, 8, 10}));
   EXPECT_EQ(s.output_count(), 5);
-  // The default scene: 250 steps of 2e-4 s, every 5e-3 s = every 25 steps exactly.
-  const OutputSchedule d(250, 2e-4, 0, 5e-3);
+  // The default scene: 500 steps of 2e-4 s, every 1e-2 s = every 50 steps exactly.
+  const OutputSchedule d(500, 2e-4, 0, 1e-2);
   EXPECT_EQ(d.output_count(), 11);
-  for (long long k = 0; k <= 250; ++k) EXPECT_EQ(d.writes_at(k), k % 25 == 0) << k;
+  for (long long k = 0; k <= 500; ++k) EXPECT_EQ(d.writes_at(k), k % 50 == 0) << k;
   long long count = 0;
   for (long long k = 0;; k = d.next_after(k)) {
     EXPECT_TRUE(d.writes_at(k));
     ++count;
-    if (k == 250) break;
+    if (k == 500) break;
   }
   EXPECT_EQ(count, d.output_count());
 }
