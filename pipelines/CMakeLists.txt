@@ -1,2 +1,1 @@
 add_subdirectory(rwmi)
-add_subdirectory(dem_demo)

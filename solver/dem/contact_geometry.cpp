@@ -1,6 +1,7 @@
 #include "solver/dem/contact_geometry.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -132,6 +133,7 @@ bool polish(const CoreView& c0, const CoreView& c1, double scale, const ContactS
     if (r.head<6>().lpNorm<Eigen::Infinity>() <= o.tolerance * scale &&
         std::abs(r(6)) <= o.tolerance && std::abs(r(7)) <= o.tolerance) {
       if (p0.g.dot(p1.g) >= 0.0) return false;  // not a pair of facing points
+      if (lam * mu < 0.0) return false;         // b beyond core 1's far side (or a beyond core 0's)
       c.a = a;
       c.b = b;
       c.lambda = lam;
@@ -264,12 +266,139 @@ bool polish_safeguarded(const CoreView& c0, const CoreView& c1, double scale,
       core_value_gradient(c0, c.a, f0, g0);
       core_value_gradient(c1, c.b, f1, g1);
       multipliers_from_points(c0, c1, c);
+      if (c.lambda * c.mu < 0.0 || g0.dot(g1) >= 0.0) return false;
       c.normal = pair_normal(g0, g1);
       c.core_gap = (c.b - c.a).dot(c.normal);
       return true;
     }
   }
   return false;
+}
+
+// ---- Global cold start from the shapes' surface samples (non-convex cores) ----
+
+bool has_samples(const CoreView& c) {
+  return c.samples != nullptr && c.sample_count > 0;
+}
+
+// World positions of the samples of `c` within `reach` of the point `centre`.
+void samples_near(const CoreView& c, const Vec3& centre, double reach, std::vector<Vec3>& out) {
+  out.clear();
+  const Vec3 local = c.rotation.transpose() * (centre - c.position);
+  for (int k = 0; k < c.sample_count; ++k)
+    if ((c.samples[k] - local).squaredNorm() <= reach * reach)
+      out.push_back(c.position + c.rotation * c.samples[k]);
+}
+
+struct SamplePair {
+  double d2 = 0.0;
+  int p = 0, q = 0;  // indices into the culled sample lists of core 0 and core 1
+};
+
+// Smallest of the signed gaps of the stationary pairs reached by the polish from the closest
+// distinct sample pairs (each sample's closest partner, both ways; candidates closer than two
+// spacings to an earlier one on both sides are skipped). `sample_bound` gets the smallest
+// sample-pair distance (>= the true distance, up to the samples' own error); returns false
+// when no seed converged.
+// With an `incumbent` (a warm solution), only candidates that could beat it are polished:
+// sample distance below its gap plus the samples' error allowance (half a spacing), and not in
+// its own neighbourhood (both ends within two spacings of its a, b), at most global_seeds.
+bool global_pair_search(const CoreView& c0, const CoreView& c1, double scale,
+                        const ContactSolverOptions& o, PairContact& best, double& sample_bound,
+                        int& iterations, const PairContact* incumbent = nullptr) {
+  thread_local std::vector<Vec3> s0, s1;
+  thread_local std::vector<SamplePair> pairs;
+  // Rigorous upper bound on the core distance: the closest pair of inner balls (each inside
+  // its core). A point of core 0 in the closest pair lies within r1 + bound of core 1's centre.
+  const double bound = std::max(0.0, closest_control_pair(c0, c1).inner_gap);
+  const double r0 = c0.sample_radius + c0.sample_spacing, r1 = c1.sample_radius + c1.sample_spacing;
+  const double allowance = 0.5 * (c0.sample_spacing + c1.sample_spacing);
+  const double extra = incumbent ? std::max(0.0, incumbent->core_gap) + 2.0 * allowance : 0.0;
+  samples_near(c0, c1.position, r1 + std::max(bound, extra) + c0.sample_spacing, s0);
+  samples_near(c1, c0.position, r0 + std::max(bound, extra) + c1.sample_spacing, s1);
+  if (s0.empty() || s1.empty()) return false;
+  pairs.clear();
+  std::vector<SamplePair> best_of_q(s1.size(), SamplePair{std::numeric_limits<double>::infinity()});
+  for (std::size_t p = 0; p < s0.size(); ++p) {
+    SamplePair bp{std::numeric_limits<double>::infinity()};
+    for (std::size_t q = 0; q < s1.size(); ++q) {
+      const double d2 = (s0[p] - s1[q]).squaredNorm();
+      if (d2 < bp.d2) bp = {d2, static_cast<int>(p), static_cast<int>(q)};
+      if (d2 < best_of_q[q].d2) best_of_q[q] = {d2, static_cast<int>(p), static_cast<int>(q)};
+    }
+    pairs.push_back(bp);
+  }
+  pairs.insert(pairs.end(), best_of_q.begin(), best_of_q.end());
+  std::sort(pairs.begin(), pairs.end(), [](const SamplePair& a, const SamplePair& b) {
+    return a.d2 < b.d2 || (a.d2 == b.d2 && (a.p < b.p || (a.p == b.p && a.q < b.q)));
+  });
+  sample_bound = std::sqrt(pairs.front().d2);
+  const double h0 = 2.0 * c0.sample_spacing, h1 = 2.0 * c1.sample_spacing;
+  std::vector<SamplePair> chosen;
+  bool found = false;
+  for (const SamplePair& cand : pairs) {
+    const double d = std::sqrt(cand.d2);
+    if (incumbent) {
+      const double gap = incumbent->core_gap;
+      // Sorted: no later candidate beats the incumbent.
+      if (d > gap + allowance || static_cast<int>(chosen.size()) >= o.global_seeds) break;
+      if ((s0[cand.p] - incumbent->a).squaredNorm() <= h0 * h0 &&
+          (s1[cand.q] - incumbent->b).squaredNorm() <= h1 * h1)
+        continue;
+    } else if (static_cast<int>(chosen.size()) >= o.global_seeds) {
+      // Enough seeds, unless none reached the sample bound (the global basin was missed).
+      if (found && best.core_gap <= sample_bound + 1e-9 * scale) break;
+      if (static_cast<int>(chosen.size()) >= 4 * o.global_seeds) break;
+    }
+    bool distinct = true;
+    for (const SamplePair& c : chosen)
+      distinct = distinct && ((s0[cand.p] - s0[c.p]).squaredNorm() > h0 * h0 ||
+                              (s1[cand.q] - s1[c.q]).squaredNorm() > h1 * h1);
+    if (!distinct) continue;
+    chosen.push_back(cand);
+    PairContact c;
+    c.a = s0[cand.p];
+    c.b = s1[cand.q];
+    multipliers_from_points(c0, c1, c);
+    const bool ok = polish_safeguarded(c0, c1, scale, o, c);
+    iterations += c.iterations;
+    if (ok && (!found || c.core_gap < best.core_gap)) {
+      best = c;
+      found = true;
+    }
+  }
+  return found;
+}
+
+// Cheap pre-check of a warm solution with closest points a, b and normal n (0 -> 1): if every
+// point of core 0 is below the plane through a normal to n and every point of core 1 above the
+// plane through b, the distance is at least n.(b - a). So a closer pair needs a point beyond
+// one of the planes that is also within the gap of the other core (of its enclosing sample
+// ball). Checked on the samples (to their spacing).
+bool beyond_plane_near(const CoreView& c, const Vec3& point, const Vec3& n, const Vec3& other,
+                       double reach, double scale) {
+  const Vec3 nb = c.rotation.transpose() * n;
+  const Vec3 pb = c.rotation.transpose() * (point - c.position);
+  const Vec3 ob = c.rotation.transpose() * (other - c.position);
+  const double level = nb.dot(pb) + 1e-9 * scale;
+  for (int k = 0; k < c.sample_count; ++k)
+    if (nb.dot(c.samples[k]) > level && (c.samples[k] - ob).squaredNorm() < reach * reach)
+      return true;
+  return false;
+}
+
+bool closer_pair_possible(const CoreView& c0, const CoreView& c1, const PairContact& c,
+                          double scale) {
+  const double gap = std::max(0.0, c.core_gap);
+  return beyond_plane_near(c0, c.a, c.normal, c1.position,
+                           c1.sample_radius + c1.sample_spacing + gap + c0.sample_spacing, scale) ||
+         beyond_plane_near(c1, c.b, -c.normal, c0.position,
+                           c0.sample_radius + c0.sample_spacing + gap + c1.sample_spacing, scale);
+}
+
+bool use_global_search(const CoreView& c0, const CoreView& c1, const ContactSolverOptions& o) {
+  return o.global_search && has_samples(c0) && has_samples(c1) &&
+         !(c0.convex_core && c1.convex_core);
 }
 
 }  // namespace
@@ -316,26 +445,13 @@ PairContact estimate_from_seed(const CoreView& c0, double rs0, const CoreView& c
   return c;
 }
 
-PairContact metaball_pair_contact(const CoreView& c0, double rs0, const CoreView& c1, double rs1,
-                                  double scale, const PairGuess* warm,
-                                  const ContactSolverOptions& o) {
-  int iterations = 0;
-  if (warm && warm->valid && o.polish) {
-    PairContact c;
-    c.a = warm->a;
-    c.b = warm->b;
-    c.lambda = warm->lambda;
-    c.mu = warm->mu;
-    const double previous_gap = (warm->b - warm->a).norm();
-    if (polish(c0, c1, scale, o, c) && std::abs(c.core_gap) <= previous_gap + 0.25 * scale) {
-      finish_pair(c, rs0, rs1);
-      c.status = ContactStatus::kConverged;
-      return c;
-    }
-    iterations = c.iterations;
-  }
-  // Cold start from up to options.seeds control-point pairs (non-convex cores can have several
-  // local closest-point pairs); the smallest polished gap wins.
+namespace {
+
+// Cold start from up to options.seeds control-point pairs (stages 1-2, then the polish): the
+// smallest polished gap wins; else the best stage 1-2 estimate (kApproximate) or kFailed.
+PairContact control_point_cold_start(const CoreView& c0, double rs0, const CoreView& c1, double rs1,
+                                     double scale, const ContactSolverOptions& o, bool have_warm,
+                                     int& iterations) {
   PairContact best;
   bool have_best = false;
   PairContact best_estimate;
@@ -359,15 +475,76 @@ PairContact metaball_pair_contact(const CoreView& c0, double rs0, const CoreView
         have_best = true;
       }
     }
+    // Two convex cores that are apart have a single closest-point pair: the first converged
+    // one (from the closest seed) is the global one, the other seeds cannot improve on it.
+    if (have_best && best.core_gap > 0.0 && c0.convex_core && c1.convex_core) break;
   }
   if (have_best) {
     finish_pair(best, rs0, rs1);
-    best.status = (warm && warm->valid) ? ContactStatus::kFallback : ContactStatus::kConverged;
+    best.status = have_warm ? ContactStatus::kFallback : ContactStatus::kConverged;
     best.iterations = iterations;
     return best;
   }
   best_estimate.iterations = iterations;
   return best_estimate;  // kApproximate (the paper's Eq. 8 estimate) or kFailed
+}
+
+}  // namespace
+
+PairContact metaball_pair_contact(const CoreView& c0, double rs0, const CoreView& c1, double rs1,
+                                  double scale, const PairGuess* warm,
+                                  const ContactSolverOptions& o) {
+  int iterations = 0;
+  const bool have_warm = warm && warm->valid;
+  const bool global = o.polish && use_global_search(c0, c1, o);
+  if (have_warm && o.polish) {
+    PairContact c;
+    c.a = warm->a;
+    c.b = warm->b;
+    c.lambda = warm->lambda;
+    c.mu = warm->mu;
+    const double previous_gap = (warm->b - warm->a).norm();
+    if (polish(c0, c1, scale, o, c) && std::abs(c.core_gap) <= previous_gap + 0.25 * scale) {
+      // Non-convex cores: the tracked pair may have become a local one (a deeper region came
+      // into reach); then the global search, and the smaller gap wins.
+      iterations = c.iterations;
+      PairContact g;
+      double bound = 0.0;
+      if (global && warm->global_check && closer_pair_possible(c0, c1, c, scale) &&
+          global_pair_search(c0, c1, scale, o, g, bound, iterations, &c) &&
+          g.core_gap < c.core_gap - 1e-9 * scale)
+        c = g;
+      finish_pair(c, rs0, rs1);
+      c.status = ContactStatus::kConverged;
+      c.iterations = iterations;
+      return c;
+    }
+    iterations = c.iterations;
+  }
+  if (global) {
+    // Global cold start from the closest surface-sample pairs (non-convex cores have several
+    // local closest-point pairs; control-point seeds can miss the global one).
+    PairContact g;
+    double bound = 0.0;
+    const bool found = global_pair_search(c0, c1, scale, o, g, bound, iterations);
+    if (found && g.core_gap >= 0.0) {
+      finish_pair(g, rs0, rs1);
+      g.status = have_warm ? ContactStatus::kFallback : ContactStatus::kConverged;
+      g.iterations = iterations;
+      return g;
+    }
+    // Intersecting cores (or no converged seed): also the control-point seeds; deepest wins.
+    PairContact c = control_point_cold_start(c0, rs0, c1, rs1, scale, o, have_warm, iterations);
+    if (found && (c.status == ContactStatus::kFailed || c.status == ContactStatus::kApproximate ||
+                  g.core_gap < c.core_gap)) {
+      finish_pair(g, rs0, rs1);
+      g.status = have_warm ? ContactStatus::kFallback : ContactStatus::kConverged;
+      c = g;
+    }
+    c.iterations = iterations;
+    return c;
+  }
+  return control_point_cold_start(c0, rs0, c1, rs1, scale, o, have_warm, iterations);
 }
 
 PlaneContact metaball_plane_contact(const CoreView& c, double rs, const Vec3& wall_point,
@@ -437,11 +614,55 @@ PlaneContact metaball_plane_contact(const CoreView& c, double rs, const Vec3& wa
   } else if (solve(cold_start())) {
     out.status = warm ? ContactStatus::kFallback : ContactStatus::kConverged;
   } else {
+    out.status = ContactStatus::kApproximate;
+  }
+  if (o.global_search && has_samples(c)) {
+    // Global support point: the true one is never above the lowest sample, so a point above it
+    // is a local one; restart from the lowest distinct samples, the lowest converged wins.
+    const Vec3 nb = c.rotation.transpose() * n;
+    double lowest_sample = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < c.sample_count; ++k)
+      lowest_sample = std::min(lowest_sample, nb.dot(c.samples[k]));
+    const double origin = n.dot(c.position);
+    const double tol = 1e-9 * scale;
+    auto height = [&](const Vec3& x) { return n.dot(x) - origin; };
+    const bool have_point = out.status != ContactStatus::kApproximate;
+    // Cold solves always try the lowest distinct samples (regions whose minimum lies below
+    // the found one by less than the sampling error are not caught by the test above).
+    if (!have_point || (!warm && !c.convex_core) || height(out.core_point) > lowest_sample + tol) {
+      thread_local std::vector<std::pair<double, int>> heights;
+      heights.clear();
+      for (int k = 0; k < c.sample_count; ++k) heights.emplace_back(nb.dot(c.samples[k]), k);
+      std::sort(heights.begin(), heights.end());
+      std::vector<Vec3> tried;
+      const double h2 = 4.0 * c.sample_spacing * c.sample_spacing;
+      bool found = have_point;
+      Vec3 best = out.core_point;
+      for (const auto& [hk, k] : heights) {
+        if (static_cast<int>(tried.size()) >= o.global_seeds) break;
+        const Vec3 start = c.position + c.rotation * c.samples[k];
+        bool distinct = true;
+        for (const Vec3& t : tried) distinct = distinct && (start - t).squaredNorm() > h2;
+        if (!distinct) continue;
+        tried.push_back(start);
+        if (!solve(start)) continue;
+        if (!found || height(out.core_point) < height(best)) best = out.core_point;
+        found = true;
+        if (warm && height(best) <= lowest_sample + tol) break;
+      }
+      out.core_point = best;
+      if (found && !have_point)
+        out.status = warm ? ContactStatus::kFallback : ContactStatus::kConverged;
+    }
+  }
+  if (out.status == ContactStatus::kApproximate) {
     // Fallback: the lowest inner-ball point projected onto the core.
     Vec3 x = cold_start();
-    if (!project_onto_core(c, x, max_step)) return out;
+    if (!project_onto_core(c, x, max_step)) {
+      out.status = ContactStatus::kFailed;
+      return out;
+    }
     out.core_point = x;
-    out.status = ContactStatus::kApproximate;
   }
   const double distance = n.dot(out.core_point - wall_point);  // Eq. 11
   out.overlap = rs - distance;

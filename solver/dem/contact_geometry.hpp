@@ -19,13 +19,27 @@
 //     the caller stores a, b (in the body frames), lambda, mu of the previous step per pair.
 //  Fallback chain: warm polish -> cold stage 1-2 + polish -> stage 1-2 estimate alone
 //  (status kApproximate, counted) -> nothing (status kFailed, no contact).
+//  Non-convex cores (ContactShape::convex_core false) viewed with their pose and surface
+//  samples: the cold start is global instead: the samples of each core within reach of the
+//  other are paired, and the polish runs from the closest distinct sample pairs (smallest
+//  converged gap wins; more seeds while it is above the closest sample distance). A warm
+//  solution can be checked (PairGuess::global_check; DemSystem: every
+//  ContactSolverOptions::global_check_interval steps per pair, staggered): if a sample of core 0
+//  lies beyond the tangent plane at a (or one of core 1 beyond the plane at b) within the gap
+//  of the other core's sample ball, a closer pair may exist; then the sample pairs outside the
+//  warm pair's own neighbourhood whose distance is below its gap plus half a sample spacing
+//  are polished too (at most global_seeds; the smaller gap wins). Convex pairs, or views
+//  without samples, use the control-point seeds as before.
 // Then Eq. 9 with n pointing from body 0 to body 1 (the paper's n points the other way):
 //   delta = R_s0 + R_s1 - gap,  x_cp = x_c0 + (R_s0 - delta/2) n.
 //
 // Metaball-plane (Eqs. 10-11): the core point x_cm with outward normal -n_w (the support
 // point towards the wall), by Newton on the Lagrange conditions of min n_w.x s.t. f(x) = 1,
 // then x_cw = its projection on the plane, delta = R_s - n_w.(x_cm - p_w), x_cp = x_cw +
-// delta/2 n_w. Warm-started from the previous step's point per (body, wall).
+// delta/2 n_w. Warm-started from the previous step's point per (body, wall). With surface
+// samples the result is global: if the support point found lies above the lowest sample
+// (so it is a local support point of a non-convex core), the Newton restarts from the lowest
+// distinct samples and the lowest converged point wins.
 #include "solver/dem/contact_shape.hpp"
 
 namespace rwmi::dem {
@@ -39,6 +53,13 @@ struct ContactSolverOptions {
   double c_tol = 1e-8;       // Eq. 6: f0 + f1 must stay above this
   bool polish = true;        // stage 3 (exact closest points)
   int seeds = 8;             // cold starts from this many closest control-point pairs
+  // Non-convex cores with surface samples (CoreView with a pose): cold starts from the closest
+  // distinct surface-sample pairs, and a global check of warm solutions (see above).
+  bool global_search = true;
+  int global_seeds = 6;
+  // DemSystem: a pair's warm solution gets the global check every this many steps (staggered
+  // over the pairs; a deeper region appears only as fast as the bodies move).
+  int global_check_interval = 10;
 };
 
 struct PairGuess {
@@ -46,6 +67,7 @@ struct PairGuess {
   Vec3 a = Vec3::Zero();  // world, on core 0
   Vec3 b = Vec3::Zero();  // world, on core 1
   double lambda = 0.0, mu = 0.0;
+  bool global_check = true;  // check the warm solution for a closer pair (non-convex cores)
 };
 
 struct PairContact {

@@ -26,6 +26,76 @@ void finish_contact_shape(ContactShape& s) {
     s.bounding_radius = std::max(s.bounding_radius, s.points[i].norm() + s.outer_radius[i]);
   }
   s.bounding_radius += s.dilation;
+  sample_core_surface(s);
+}
+
+namespace {
+
+Vec3 fibonacci_direction(int k, int n) {
+  const double z = 1.0 - (2.0 * k + 1.0) / n;
+  const double phi = k * M_PI * (3.0 - std::sqrt(5.0));
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+// First crossing of f = 1 on the ray x0 + t u, t > t0 (f(x0 + t0 u) >= 1).
+bool first_exit(const CoreView& v, const Vec3& x0, const Vec3& u, double t0, double step,
+                double t_max, Vec3& out) {
+  for (double t = t0; t < t_max; t += step) {
+    if (core_value(v, x0 + (t + step) * u) >= 1.0) continue;
+    double lo = t, hi = t + step;  // f(lo) >= 1 > f(hi)
+    for (int it = 0; it < 50; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (core_value(v, x0 + mid * u) >= 1.0 ? lo : hi) = mid;
+    }
+    out = x0 + lo * u;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void sample_core_surface(ContactShape& s, double spacing_fraction) {
+  s.surface_samples.clear();
+  s.sample_spacing = s.sample_radius = 0.0;
+  s.convex_core = false;
+  if (s.points.empty()) return;
+  const CoreView v = core_view(s, s.points.data());
+  const double scale = s.core_scale();
+  const int n = static_cast<int>(s.size());
+  const int rays = std::max(48, (1536 + n - 1) / n);
+  std::vector<Vec3> raw;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < rays; ++k) {
+      Vec3 p;
+      if (first_exit(v, s.points[i], fibonacci_direction(k, rays), s.inner_radius[i], scale / 128.0,
+                     4.0 * scale, p))
+        raw.push_back(p);
+    }
+  double radius = 0.0;
+  for (const Vec3& p : raw) radius = std::max(radius, p.norm());
+  // Spacing from the particle's equivalent radius (elongated cores get more samples), else from
+  // the sampled radius.
+  const double size = s.volume > 0.0 ? std::min(radius, s.equivalent_radius()) : radius;
+  const double h = spacing_fraction * size;
+  for (const Vec3& p : raw) {
+    bool near = false;
+    for (const Vec3& q : s.surface_samples) near = near || (p - q).squaredNorm() < h * h;
+    if (!near) s.surface_samples.push_back(p);
+  }
+  s.sample_spacing = h;
+  s.sample_radius = radius;
+  // Convexity: every sample below every other sample's tangent plane (outward normal -grad f).
+  bool convex = true;
+  for (const Vec3& p : s.surface_samples) {
+    double f;
+    Vec3 g;
+    core_value_gradient(v, p, f, g);
+    const Vec3 normal = -g.normalized();
+    for (const Vec3& q : s.surface_samples) convex = convex && normal.dot(q - p) <= 1e-9 * radius;
+  }
+  s.convex_core = convex;
 }
 
 ContactShape make_sphere_contact_shape(double radius, double dilation_fraction) {
@@ -70,6 +140,19 @@ CoreView core_view(const ContactShape& shape, const Vec3* world_points) {
   v.inner_radius = shape.inner_radius.data();
   v.outer_radius = shape.outer_radius.data();
   v.count = static_cast<int>(shape.size());
+  return v;
+}
+
+CoreView core_view(const ContactShape& shape, const Vec3* world_points, const Vec3& position,
+                   const Mat3& rotation) {
+  CoreView v = core_view(shape, world_points);
+  v.samples = shape.surface_samples.data();
+  v.sample_count = static_cast<int>(shape.surface_samples.size());
+  v.sample_spacing = shape.sample_spacing;
+  v.sample_radius = shape.sample_radius;
+  v.convex_core = shape.convex_core;
+  v.position = position;
+  v.rotation = rotation;
   return v;
 }
 

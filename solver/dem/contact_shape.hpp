@@ -28,6 +28,15 @@ struct ContactShape {
   // of B(x_i, sqrt(n k_i)) (outside every such ball each of the n terms is < 1/n).
   std::vector<double> inner_radius;
   std::vector<double> outer_radius;
+  // Core-surface samples (f = 1) in the principal frame, roughly uniform with spacing
+  // sample_spacing, for the global cold start of the contact solver (contact_geometry.hpp);
+  // sample_radius = max |sample| (the core's radius about the origin, to sampling accuracy);
+  // convex_core: no sample lies outside another sample's tangent plane (then every local
+  // closest-point pair is the global one).
+  std::vector<Vec3> surface_samples;
+  double sample_spacing = 0.0;
+  double sample_radius = 0.0;
+  bool convex_core = false;
 
   std::size_t size() const { return points.size(); }
   double equivalent_radius() const;  // (3 V / 4 pi)^(1/3)
@@ -36,8 +45,16 @@ struct ContactShape {
 };
 
 // Fills inner_radius, outer_radius and bounding_radius from points, weights and dilation
-// (bounding radius = max_i |x_i| + sqrt(n k_i) + R_s, a rigorous bound).
+// (bounding radius = max_i |x_i| + sqrt(n k_i) + R_s, a rigorous bound), and the surface
+// samples (sample_core_surface).
 void finish_contact_shape(ContactShape& shape);
+
+// Surface samples of the core: rays from every control point x_i (which lies inside, f -> inf),
+// the first crossing of f = 1 by marching (step core_scale/128) and bisection, then greedy
+// thinning to a spacing of `spacing_fraction` x the particle's equivalent radius (or the sampled
+// core radius if smaller or without a volume): about 300-900 samples for 0.12; sets
+// surface_samples, sample_spacing, sample_radius, convex_core.
+void sample_core_surface(ContactShape& shape, double spacing_fraction = 0.12);
 
 // A sphere of the given radius as a one-point core (k = (radius - R_s)^2) dilated by R_s,
 // with exact volume and inertia. dilation_fraction = R_s / radius in (0, 1).
@@ -57,12 +74,26 @@ struct CoreView {
   const double* inner_radius = nullptr;
   const double* outer_radius = nullptr;
   int count = 0;
+  // Optional (core_view with a pose): the shape's surface samples in its body frame and the
+  // pose x_world = position + rotation x_body; without them the contact solver falls back to
+  // control-point seeds only.
+  const Vec3* samples = nullptr;
+  int sample_count = 0;
+  double sample_spacing = 0.0;
+  double sample_radius = 0.0;
+  bool convex_core = false;
+  Vec3 position = Vec3::Zero();
+  Mat3 rotation = Mat3::Identity();
 };
 
 // Writes the world positions of shape's control points for pose (position, rotation).
 void pose_core_points(const ContactShape& shape, const Vec3& position, const Mat3& rotation,
                       Vec3* out);
 CoreView core_view(const ContactShape& shape, const Vec3* world_points);
+// The same with the body pose (world_points = position + rotation x shape.points), which lets
+// the contact solver use the shape's surface samples (global cold starts, global checks).
+CoreView core_view(const ContactShape& shape, const Vec3* world_points, const Vec3& position,
+                   const Mat3& rotation);
 
 struct CoreFgh {
   double f = 0.0;

@@ -181,15 +181,11 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
     for (Vec3& x : shifted) x += p.shift;
     points1 = shifted.data();
   }
-  const CoreView c0 = core_view(s0, &core_points_[core_offset_[i]]);
-  const CoreView c1 = core_view(s1, points1);
   const Vec3 xi = bodies_.position[i], xj = bodies_.position[j] + p.shift;
-  if (!cores_may_touch(c0, s0.dilation, c1, s1.dilation)) {
-    h.has_guess = false;
-    h.spring.setZero();
-    out.status = ContactStatus::kConverged;
-    return out;
-  }
+  const CoreView c0 = core_view(s0, &core_points_[core_offset_[i]], xi, rotation_[i]);
+  const CoreView c1 = core_view(s1, points1, xj, rotation_[j]);
+  // The clearance budget first (cheapest): a pair apart at its last solve that cannot have
+  // closed the gap since is skipped without looking at its cores.
   if (h.has_guess && h.clearance > 0.0) {
     const double closing = (bodies_.velocity[j] - bodies_.velocity[i]).norm() +
                            bodies_.angular_velocity[i].norm() * s0.bounding_radius +
@@ -200,6 +196,12 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
       return out;  // cannot touch yet: keep the guess, skip the narrow phase
     }
   }
+  if (!cores_may_touch(c0, s0.dilation, c1, s1.dilation)) {
+    h.has_guess = false;
+    h.spring.setZero();
+    out.status = ContactStatus::kConverged;
+    return out;
+  }
   out.solved = true;
   PairGuess guess;
   if (h.has_guess) {
@@ -208,6 +210,9 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
     guess.b = xj + rotation_[j] * h.b_body;
     guess.lambda = h.lambda;
     guess.mu = h.mu;
+    // Global check of the warm solution (non-convex cores) every K steps, staggered by pair.
+    const long k = std::max(1, config_.solver.global_check_interval);
+    guess.global_check = (steps_ + static_cast<long>(i) + static_cast<long>(j)) % k == 0;
   }
   const double scale = std::min(shape_scale_[bodies_.shape[i]], shape_scale_[bodies_.shape[j]]);
   const PairContact c = metaball_pair_contact(c0, s0.dilation, c1, s1.dilation, scale,
@@ -300,7 +305,7 @@ void DemSystem::wall_forces() {
   for_each_body(n, [&](index_t i) {
     const ContactShape& s = shapes_[bodies_.shape[i]];
     const Vec3 xi = bodies_.position[i];
-    const CoreView c = core_view(s, &core_points_[core_offset_[i]]);
+    const CoreView c = core_view(s, &core_points_[core_offset_[i]], xi, rotation_[i]);
     for (std::size_t w = 0; w < nw; ++w) {
       const PlaneWall& wall = config_.walls[w];
       WallHistory& h = wall_history_[i * nw + w];

@@ -6,10 +6,12 @@
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
+#include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkTypeUInt64Array.h>
 #include <vtkXMLImageDataWriter.h>
@@ -163,6 +165,87 @@ void write_particle_cloud_vtp(const fs::path& path, const ParticleCloudView& clo
   poly->SetVerts(vertices);
   poly->GetPointData()->AddArray(ids);
   add_string(poly->GetFieldData(), "particle_id_unit", "1");
+  add_time_and_units(poly->GetFieldData(), time_s);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  configure_writer(writer.Get());
+  writer->SetInputData(poly);
+  write_with(writer.Get(), path);
+}
+
+namespace {
+
+vtkSmartPointer<vtkDataArray> make_point_array(const PointArray& a, index_t points) {
+  const bool integer = !a.integers.empty() || a.values.empty();
+  const std::size_t size = integer ? a.integers.size() : a.values.size();
+  if (a.components < 1 || size != static_cast<std::size_t>(points) * a.components)
+    throw std::invalid_argument("point array '" + a.name + "' has " + std::to_string(size) +
+                                " values for " + std::to_string(points) + " points");
+  vtkSmartPointer<vtkDataArray> array;
+  if (integer) {
+    auto ints = vtkSmartPointer<vtkIntArray>::New();
+    ints->SetNumberOfComponents(a.components);
+    ints->SetNumberOfTuples(points);
+    std::copy(a.integers.begin(), a.integers.end(), ints->GetPointer(0));
+    array = ints;
+  } else {
+    auto floats = vtkSmartPointer<vtkFloatArray>::New();
+    floats->SetNumberOfComponents(a.components);
+    floats->SetNumberOfTuples(points);
+    std::copy(a.values.begin(), a.values.end(), floats->GetPointer(0));
+    array = floats;
+  }
+  array->SetName(a.name.c_str());
+  return array;
+}
+
+// Cells from a flat index list: `per_cell` point indices each (1 = vertices, 3 = triangles).
+vtkSmartPointer<vtkCellArray> make_cells(const std::vector<std::int64_t>& indices, int per_cell,
+                                         index_t points) {
+  const index_t cells = static_cast<index_t>(indices.size()) / per_cell;
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfTuples(cells + 1);
+  connectivity->SetNumberOfTuples(static_cast<index_t>(indices.size()));
+  for (index_t c = 0; c <= cells; ++c) offsets->SetValue(c, c * per_cell);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (indices[k] < 0 || indices[k] >= points)
+      throw std::invalid_argument("cell point index " + std::to_string(indices[k]) +
+                                  " outside [0, " + std::to_string(points) + ")");
+    connectivity->SetValue(static_cast<vtkIdType>(k), indices[k]);
+  }
+  auto array = vtkSmartPointer<vtkCellArray>::New();
+  array->SetData(offsets, connectivity);
+  return array;
+}
+
+}  // namespace
+
+void write_polydata_vtp(const fs::path& path, const PolyDataArrays& data, double time_s) {
+  const index_t count = data.point_count();
+  if (data.points.size() % 3 != 0 || data.triangles.size() % 3 != 0)
+    throw std::invalid_argument("points and triangles need three values each");
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(count);
+  std::copy(data.points.begin(), data.points.end(), static_cast<float*>(points->GetVoidPointer(0)));
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  if (data.triangles.empty()) {
+    std::vector<std::int64_t> each(static_cast<std::size_t>(count));
+    for (index_t k = 0; k < count; ++k) each[k] = k;
+    poly->SetVerts(make_cells(each, 1, count));
+  } else {
+    poly->SetPolys(make_cells(data.triangles, 3, count));
+  }
+  bool have_vectors = false;
+  for (const PointArray& a : data.arrays) {
+    auto array = make_point_array(a, count);
+    poly->GetPointData()->AddArray(array);
+    if (a.components == 3 && !a.values.empty() && !have_vectors) {
+      poly->GetPointData()->SetActiveVectors(a.name.c_str());
+      have_vectors = true;
+    }
+    add_string(poly->GetFieldData(), a.name + "_unit", a.unit);
+  }
   add_time_and_units(poly->GetFieldData(), time_s);
   vtkNew<vtkXMLPolyDataWriter> writer;
   configure_writer(writer.Get());

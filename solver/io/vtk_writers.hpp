@@ -64,6 +64,30 @@ struct ParticleCloudView {
 void write_particle_cloud_vtp(const std::filesystem::path& path, const ParticleCloudView& cloud,
                               const std::vector<index_t>* indices, double time_s);
 
+// One point array of a .vtp file: `components` values per point, float or 32-bit integer
+// (exactly one of the two vectors is filled).
+struct PointArray {
+  std::string name;
+  std::string unit;
+  int components = 1;
+  std::vector<float> values;
+  std::vector<std::int32_t> integers;
+};
+
+// A polygonal data set in plain arrays: points (x, y, z per point) and either triangles (three
+// point indices each) or, when `triangles` is empty, one vertex cell per point.
+struct PolyDataArrays {
+  std::vector<float> points;
+  std::vector<std::int64_t> triangles;
+  std::vector<PointArray> arrays;
+  index_t point_count() const { return static_cast<index_t>(points.size() / 3); }
+};
+
+// Writes the data as a .vtp file; the first 3-component float array becomes the active vectors.
+// Throws std::invalid_argument when an array has the wrong length or a triangle a bad index.
+void write_polydata_vtp(const std::filesystem::path& path, const PolyDataArrays& data,
+                        double time_s);
+
 // A bijective 64-bit mix of a particle id (SplitMix64 finaliser): ranking ids by it gives a
 // pseudo-random but reproducible order.
 std::uint64_t subsample_hash(std::uint64_t id);

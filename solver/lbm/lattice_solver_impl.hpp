@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
+#include <utility>
 
 #include "solver/common/error.hpp"
 
@@ -53,18 +55,36 @@ void chunks(index_t n, bool small, Body&& body) {
 }  // namespace detail
 using namespace detail;
 
+// Block stride: a whole number of 4 KiB pages plus five 64-byte lines, so that block q starts
+// at q * 320 bytes modulo 4 KiB: the 19 blocks start on distinct L1 sets (for 128-node float
+// rows their +-1 row shifts too), and every block is line-aligned.
 template <class T>
-LatticeSolver<T>::LatticeSolver(const LbmConfig& config) : LbmSolver(config), n_(config.cells) {
+index_t padded_stride(index_t nodes) {
+  constexpr index_t page = 4096 / sizeof(T), pad = 320 / sizeof(T);
+  return (nodes + page - 1) / page * page + pad;
+}
+
+template <class T>
+LatticeSolver<T>::LatticeSolver(const LbmConfig& config)
+    : LbmSolver(config), n_(config.cells), stride_(padded_stride<T>(nodes_)) {
   params_ = make_collision_params<T>(config);
-  a_.assign(static_cast<std::size_t>(kQ * nodes_), T(0));
-  if (config.streaming == Streaming::kReference) b_.assign(a_.size(), T(0));
+  a_.resize(static_cast<std::size_t>(kQ * stride_));
+  if (config.streaming == Streaming::kReference) b_.resize(a_.size());
   const Vec3 u0 = Vec3(config.units.velocity_to_lattice(config.initial_velocity.x()),
                        config.units.velocity_to_lattice(config.initial_velocity.y()),
                        config.units.velocity_to_lattice(config.initial_velocity.z()));
-  for (int i = 0; i < kQ; ++i) {
-    const T h = equilibrium_shifted<T>(i, 1.0, u0.x(), u0.y(), u0.z());
-    std::fill(a_.begin() + i * nodes_, a_.begin() + (i + 1) * nodes_, h);
-  }
+  T h[kQ];
+  for (int i = 0; i < kQ; ++i) h[i] = equilibrium_shifted<T>(i, 1.0, u0.x(), u0.y(), u0.z());
+  // First touch with the kernels' row partition (pages end up where the kernels use them).
+  const index_t rows = static_cast<index_t>(n_[1]) * n_[2], nx = n_[0];
+  chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
+    const index_t begin = r0 * nx, end = r1 == rows ? stride_ : r1 * nx;  // pads: last chunk
+    for (int i = 0; i < kQ; ++i) {
+      std::fill(a_.begin() + i * stride_ + begin, a_.begin() + i * stride_ + end, h[i]);
+      if (!b_.empty())
+        std::fill(b_.begin() + i * stride_ + begin, b_.begin() + i * stride_ + end, T(0));
+    }
+  });
   rebuild_links();
 }
 
@@ -94,7 +114,7 @@ template <class T>
 double LatticeSolver<T>::population(int i, index_t n) const {
   const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
   const index_t at =
-      swapped ? kOpp[i] * nodes_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * nodes_ + n;
+      swapped ? kOpp[i] * stride_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * stride_ + n;
   return static_cast<double>(a_[at]) + kW[i];
 }
 
@@ -102,7 +122,7 @@ template <class T>
 void LatticeSolver<T>::set_population(int i, index_t n, double f) {
   const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
   const index_t at =
-      swapped ? kOpp[i] * nodes_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * nodes_ + n;
+      swapped ? kOpp[i] * stride_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2]) : i * stride_ + n;
   a_[at] = static_cast<T>(f - kW[i]);
 }
 
@@ -134,11 +154,11 @@ template <class T>
 T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
   switch (v) {
     case View::kAaEven:
-      return a_[kOpp[j] * nodes_ + y];
+      return a_[kOpp[j] * stride_ + y];
     case View::kAaOdd:
-      return a_[j * nodes_ + neighbour(y, kE[j][0], kE[j][1], kE[j][2])];
+      return a_[j * stride_ + neighbour(y, kE[j][0], kE[j][1], kE[j][2])];
     default:
-      return b_[j * nodes_ + y];
+      return b_[j * stride_ + y];
   }
 }
 
@@ -147,6 +167,26 @@ T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
 template <class T>
 void LatticeSolver<T>::rebuild_links() {
   if (solid_.size() != static_cast<std::size_t>(nodes_)) solid_.assign(nodes_, 0);
+  // Runs of solid nodes along x; the row ends x = 0 and N_x - 1 (x-wrapped in the odd step)
+  // are runs of their own.
+  solid_runs_.clear();
+  index_t saved = 0;
+  const int nx = n_[0];
+  for (index_t r = 0; r < nodes_ / nx; ++r)
+    for (int x = 0; x < nx;) {
+      if (!solid_[r * nx + x]) {
+        ++x;
+        continue;
+      }
+      int end = x + 1;
+      if (x > 0)
+        while (end < nx - 1 && solid_[r * nx + end]) ++end;
+      solid_runs_.push_back({r, x, end, saved});
+      saved += static_cast<index_t>(kQ) * (end - x);
+      x = end;
+    }
+  solid_saved_.resize(static_cast<std::size_t>(saved));
+  has_solid_ = saved > 0;
   fixed_links_.clear();
   const auto& u = config_.units;
   for (index_t n = 0; n < nodes_; ++n) {
@@ -188,6 +228,11 @@ void LatticeSolver<T>::rebuild_links() {
       fixed_links_.push_back(l);
     }
   }
+  // Direction-major order: consecutive links then walk one population block at a constant
+  // stride (a face's nodes), which the hardware prefetchers follow; node-major order would
+  // jump between five blocks at every link.
+  std::stable_sort(fixed_links_.begin(), fixed_links_.end(),
+                   [](const Link& a, const Link& b) { return a.dir < b.dir; });
   links_ = fixed_links_;
   particle_groups_ = 0;
   group_momentum_.clear();
@@ -231,89 +276,111 @@ void LatticeSolver<T>::set_link_groups(std::vector<LinkGroup> groups) {
 }
 
 template <class T>
-void LatticeSolver<T>::apply_links(View v) {
+void LatticeSolver<T>::apply_links(View view) {
   const index_t count = static_cast<index_t>(links_.size());
   link_values_.resize(count);
-  link_momentum_.resize(count);
+  link_slots_.resize(count);
+  // Momentum per group: summed per chunk in link order, then over the chunks in order
+  // (deterministic for a given thread count).
+  const int groups = kFirstParticleGroup + particle_groups_;
+  std::mutex partial_lock;
+  std::vector<std::pair<index_t, std::vector<Vec3>>> partials;  // (first link, sum per group)
   const T half_force[3] = {T(0.5) * params_.force[0], T(0.5) * params_.force[1],
                            T(0.5) * params_.force[2]};
   // Gather: every rule reads post-collision values only, so all reads precede all writes.
+  // Compiled once per view (the view picks the slots read).
   const bool few = count < kSerialLinks;
-  chunks(count, few, [&](index_t l0, index_t l1) {
-    for (index_t l = l0; l < l1; ++l) {
-      const Link& k = links_[l];
-      const int d = k.dir, o = kOpp[d];
-      const T w = T(kW[d]);
-      const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
-      const T moving = T(6) * w * eu_w;
-      // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
-      const T fd = v == View::kAaEven  ? a_[o * nodes_ + k.node]
-                   : v == View::kAaOdd ? a_[d * nodes_ + k.partner]
-                                       : b_[d * nodes_ + k.node];
-      T in;
-      switch (k.rule) {
-        case LinkRule::kBounceBack:
-          in = fd - moving;
-          break;
-        case LinkRule::kInterpolated:
-          if (k.q < T(0.5) && k.back >= 0)
-            in = T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
-          else if (k.q >= T(0.5))
-            in = (fd + (T(2) * k.q - T(1)) * post_collision(v, o, k.node) - moving) / (T(2) * k.q);
-          else
+  auto gather = [&](auto view_tag) {
+    constexpr View v = decltype(view_tag)::value;
+    chunks(count, few, [&](index_t l0, index_t l1) {
+      std::vector<Vec3> sum(groups, Vec3::Zero());
+      for (index_t l = l0; l < l1; ++l) {
+        const Link& k = links_[l];
+        const int d = k.dir, o = kOpp[d];
+        const T w = T(kW[d]);
+        const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+        const T moving = T(6) * w * eu_w;
+        // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
+        const T fd = v == View::kAaEven  ? a_[o * stride_ + k.node]
+                     : v == View::kAaOdd ? a_[d * stride_ + k.partner]
+                                         : b_[d * stride_ + k.node];
+        T in;
+        switch (k.rule) {
+          case LinkRule::kBounceBack:
             in = fd - moving;
-          break;
-        default: {  // anti-bounce-back with the node's own density-free velocity
-          T rho = 1, j[3] = {0, 0, 0};
-          for (int i = 0; i < kQ; ++i) {
-            const T f = post_collision(v, i, k.node);
-            rho += f;
-            for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+            break;
+          case LinkRule::kInterpolated:
+            if (k.q < T(0.5) && k.back >= 0)
+              in = T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
+            else if (k.q >= T(0.5))
+              in =
+                  (fd + (T(2) * k.q - T(1)) * post_collision(v, o, k.node) - moving) / (T(2) * k.q);
+            else
+              in = fd - moving;
+            break;
+          default: {  // anti-bounce-back with the node's own density-free velocity
+            T rho = 1, j[3] = {0, 0, 0};
+            for (int i = 0; i < kQ; ++i) {
+              const T f = post_collision(v, i, k.node);
+              rho += f;
+              for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+            }
+            const T ux = (j[0] - half_force[0]) / rho, uy = (j[1] - half_force[1]) / rho,
+                    uz = (j[2] - half_force[2]) / rho;
+            const T eu = T(kE[d][0]) * ux + T(kE[d][1]) * uy + T(kE[d][2]) * uz;
+            const T u2 = ux * ux + uy * uy + uz * uz;
+            in = -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
           }
-          const T ux = (j[0] - half_force[0]) / rho, uy = (j[1] - half_force[1]) / rho,
-                  uz = (j[2] - half_force[2]) / rho;
-          const T eu = T(kE[d][0]) * ux + T(kE[d][1]) * uy + T(kE[d][2]) * uz;
-          const T u2 = ux * ux + uy * uy + uz * uz;
-          in = -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
         }
+        link_values_[l] = in;
+        // The incoming slot f_opp(d)(x): a[d][x + e_d] after an even step, else a[opp d][x].
+        link_slots_[l] = v == View::kAaEven ? d * stride_ + k.partner : o * stride_ + k.node;
+        const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
+        Vec3& dp = sum[k.group];
+        for (int a = 0; a < 3; ++a)
+          dp[a] += (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
       }
-      link_values_[l] = in;
-      const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
-      Vec3 dp;
-      for (int a = 0; a < 3; ++a)
-        dp[a] = (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
-      link_momentum_[l] = dp;
-    }
-  });
+      const std::lock_guard<std::mutex> hold(partial_lock);
+      partials.emplace_back(l0, std::move(sum));
+    });
+  };
+  switch (view) {
+    case View::kAaEven:
+      gather(std::integral_constant<View, View::kAaEven>{});
+      break;
+    case View::kAaOdd:
+      gather(std::integral_constant<View, View::kAaOdd>{});
+      break;
+    default:
+      gather(std::integral_constant<View, View::kReference>{});
+  }
+  // Scatter.
+  T* a = a_.data();
   chunks(count, few, [&](index_t l0, index_t l1) {
-    for (index_t l = l0; l < l1; ++l) {
-      const Link& k = links_[l];
-      T* slot = v == View::kAaEven ? &a_[k.dir * nodes_ + k.partner]  // = incoming(v, opp d, x)
-                                   : &a_[kOpp[k.dir] * nodes_ + k.node];
-      *slot = link_values_[l];
-    }
+    for (index_t l = l0; l < l1; ++l) a[link_slots_[l]] = link_values_[l];
   });
-  // Momentum per group, summed in link order (deterministic).
+  std::sort(partials.begin(), partials.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
   for (auto& m : wall_momentum_) m.setZero();
   for (auto& m : group_momentum_) m.setZero();
-  for (index_t l = 0; l < count; ++l) {
-    const int g = links_[l].group;
-    if (g < kFirstParticleGroup)
-      wall_momentum_[g] += link_momentum_[l];
-    else
-      group_momentum_[g - kFirstParticleGroup] += link_momentum_[l];
-  }
+  for (const auto& part : partials)
+    for (int g = 0; g < groups; ++g) {
+      if (g < kFirstParticleGroup)
+        wall_momentum_[g] += part.second[g];
+      else
+        group_momentum_[g - kFirstParticleGroup] += part.second[g];
+    }
 }
 
 // ---------------------------------------------------------------- kernels
 
 // Calls kernel(op, smagorinsky, mask) with std::integral_constant tags for the run-time
-// configuration, so that each combination is a separately compiled kernel.
+// configuration (mask: collide only fluid nodes), so that each combination is a separately
+// compiled kernel.
 template <class T>
 template <class Kernel>
-void LatticeSolver<T>::dispatch(Kernel&& kernel) {
+void LatticeSolver<T>::dispatch(bool mask, Kernel&& kernel) {
   const bool smag = config_.smagorinsky > 0;
-  const bool mask = std::any_of(solid_.begin(), solid_.end(), [](std::uint8_t s) { return s; });
   auto by_mask = [&](auto op, auto sm) {
     if (mask)
       kernel(op, sm, std::true_type{});
@@ -354,6 +421,8 @@ template <class T, Collision kOp, bool kSmag, bool kMask>
 [[gnu::always_inline]] inline int collide_masked(T (&h)[kQ], const CollisionParams<T>& p,
                                                  bool solid) {
   if constexpr (kMask) {
+    // A solid node keeps its populations and never fails the guard (reference kernel only;
+    // the AA kernels handle solid nodes around the kernel, see fix_solids).
     T keep[kQ];
 #pragma GCC unroll 19
     for (int q = 0; q < kQ; ++q) keep[q] = h[q];
@@ -367,114 +436,147 @@ template <class T, Collision kOp, bool kSmag, bool kMask>
   }
 }
 
+// Guard result of a run of nodes: how many failed, and the first failing x (end if none).
+struct RowGuard {
+  int bad = 0;
+  int first_x = 0;
+};
+
+// The one AA kernel, for both phases: node x of a row loads h_q from p[q][x], collides, and
+// stores h_q^* to p[opp q][x].
+//   even step: p[q] = a[q] + row, so h_q^* goes to a[opp q][x];
+//   odd step:  p[q] = a[opp q] + row(y - e_q) - e_q.x, so h_q comes from a[opp q][x - e_q] and
+//              h_q^* goes to p[opp q][x] = a[q][x + e_q].
+// In both phases a node reads and writes the same 19 slots and no two nodes share a slot, so
+// the x iterations are independent (ivdep: the 19 row pointers alias one array). No solid
+// mask here: a per-node blend keeps GCC from vectorising the loop (fix_solids instead).
+template <class T, Collision kOp, bool kSmag>
+[[gnu::always_inline]] inline RowGuard collide_row(T* const (&p)[kQ], int x0, int x1,
+                                                   const CollisionParams<T>& params) {
+  int bad = 0, first = x1;
+#pragma GCC ivdep
+  for (int x = x0; x < x1; ++x) {
+    T h[kQ];
+#pragma GCC unroll 19
+    for (int q = 0; q < kQ; ++q) h[q] = p[q][x];
+    const int b = collide_node<kOp, kSmag>(h, params);
+    bad += b;
+    first = std::min(first, b ? x : x1);
+#pragma GCC unroll 19
+    for (int q = 0; q < kQ; ++q) p[kOpp[q]][x] = h[q];
+  }
+  return {bad, first};
+}
+
 template <class T>
 int LatticeSolver<T>::run_aa_even() {
-  GuardTally tally;
-  const index_t rows = static_cast<index_t>(n_[1]) * n_[2], nx = n_[0], stride = nodes_;
-  T* a = a_.data();
-  const std::uint8_t* solid = solid_.data();
-  const CollisionParams<T> p = params_;
-  dispatch([&](auto op, auto sm, auto mk) {
-    constexpr Collision kOp = decltype(op)::value;
-    constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
-    chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
-      long bad = 0;
-      index_t first = -1;
-      for (index_t r = r0; r < r1; ++r) {
-        T* row = a + r * nx;
-        const std::uint8_t* __restrict m = solid + r * nx;
-        int row_bad = 0;
-        index_t bad_x = 0;
-        const index_t len = nx;  // a local bound: stores cannot alias it
-#pragma GCC ivdep
-        for (index_t x = 0; x < len; ++x) {
-          T h[kQ];
-#pragma GCC unroll 19
-          for (int q = 0; q < kQ; ++q) h[q] = row[q * stride + x];
-          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-          row_bad += b;
-          bad_x += b * x;  // one failing node: its x; several: their mean
-#pragma GCC unroll 19
-          for (int q = 0; q < kQ; ++q) row[kOpp[q] * stride + x] = h[q];
-        }
-        if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
-        bad += row_bad;
-      }
-      tally.report(bad, first);
-    });
+  return run_aa<false>([&](index_t r, T*(&p)[kQ]) {
+    for (int q = 0; q < kQ; ++q) p[q] = a_.data() + q * stride_ + r * n_[0];
   });
-  bad_cell_ = tally.cell;
-  return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
 }
 
 template <class T>
 int LatticeSolver<T>::run_aa_odd() {
-  GuardTally tally;
-  const index_t ny = n_[1], nz = n_[2], rows = ny * nz, nx = n_[0], stride = nodes_;
-  T* a = a_.data();
-  const std::uint8_t* solid = solid_.data();
-  const CollisionParams<T> p = params_;
-  dispatch([&](auto op, auto sm, auto mk) {
-    constexpr Collision kOp = decltype(op)::value;
-    constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
-    chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
-      long bad = 0;
-      index_t first = -1;
-      for (index_t r = r0; r < r1; ++r) {
-        const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
-        // Row pointers: read a[opp q][x - e_q], write a[q][x + e_q].
-        T* src[kQ];
-        T* dst[kQ];
-        for (int q = 0; q < kQ; ++q) {
-          const index_t rs = wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]);
-          const index_t rd = wrap(j + kE[q][1], n_[1]) + ny * wrap(k + kE[q][2], n_[2]);
-          src[q] = a + kOpp[q] * stride + rs * nx - kE[q][0];
-          dst[q] = a + q * stride + rd * nx + kE[q][0];
-        }
-        const std::uint8_t* __restrict m = solid + r * nx;
-        int row_bad = 0;
-        index_t bad_x = 0;
-        const index_t last = nx - 1;  // a local bound: stores cannot alias it
-                                      // Interior of the row: no x wrap.
-#pragma GCC ivdep
-        for (index_t x = 1; x < last; ++x) {
-          T h[kQ];
-#pragma GCC unroll 19
-          for (int q = 0; q < kQ; ++q) h[q] = src[q][x];
-          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-          row_bad += b;
-          bad_x += b * x;  // one failing node: its x; several: their mean
-#pragma GCC unroll 19
-          for (int q = 0; q < kQ; ++q) dst[q][x] = h[q];
-        }
-        // The two ends of the row wrap in x.
-        auto row_end = [&](int x) {
-          T h[kQ];
-          for (int q = 0; q < kQ; ++q) h[q] = src[q][wrap(x - kE[q][0], n_[0]) + kE[q][0]];
-          const int b = collide_masked<T, kOp, kSmag, kMask>(h, p, kMask && m[x]);
-          row_bad += b;
-          bad_x += b * x;
-          for (int q = 0; q < kQ; ++q) dst[q][wrap(x + kE[q][0], n_[0]) - kE[q][0]] = h[q];
-        };
-        row_end(0);
-        if (nx > 1) row_end(static_cast<int>(nx - 1));
-        if (row_bad && first < 0) first = r * nx + bad_x / row_bad;
-        bad += row_bad;
-      }
-      tally.report(bad, first);
-    });
+  const index_t ny = n_[1], nx = n_[0];
+  return run_aa<true>([&](index_t r, T*(&p)[kQ]) {
+    const int j = static_cast<int>(r % ny), k = static_cast<int>(r / ny);
+    for (int q = 0; q < kQ; ++q) {
+      const index_t rs = wrap(j - kE[q][1], n_[1]) + ny * wrap(k - kE[q][2], n_[2]);
+      p[q] = a_.data() + kOpp[q] * stride_ + rs * nx - kE[q][0];
+    }
   });
+}
+
+// Runs the AA kernel over all rows; row_pointers(r, p) sets the 19 pointers of row r for the
+// phase. Only the odd phase wraps in x: its two row end nodes use pointers shifted so that the
+// interior's x - e_q becomes wrap(x - e_q) (and x + e_q of the stores wrap(x + e_q)).
+template <class T>
+template <bool kOdd, class RowPointers>
+int LatticeSolver<T>::run_aa(RowPointers&& row_pointers) {
+  GuardTally tally;
+  const index_t rows = static_cast<index_t>(n_[1]) * n_[2];
+  const int nx = n_[0];
+  const CollisionParams<T> params = params_;
+  fix_solids<kOdd, true>(row_pointers);
+  dispatch(false, [&](auto op, auto sm, auto mk) {
+    constexpr Collision kOp = decltype(op)::value;
+    constexpr bool kSmag = decltype(sm)::value;
+    if constexpr (!decltype(mk)::value)  // never masked (fix_solids); saves compiling it
+      chunks(rows, nodes_ < kSerialNodes, [&](index_t r0, index_t r1) {
+        long bad = 0;
+        index_t first = -1;
+        for (index_t r = r0; r < r1; ++r) {
+          T* p[kQ];
+          row_pointers(r, p);
+          auto tally_row = [&](RowGuard g) {
+            if (g.bad && first < 0) first = r * nx + g.first_x;
+            bad += g.bad;
+          };
+          if constexpr (!kOdd) {
+            tally_row(collide_row<T, kOp, kSmag>(p, 0, nx, params));
+          } else {
+            // Interior without x wrap, then the two ends with x - e_q wrapped.
+            tally_row(collide_row<T, kOp, kSmag>(p, 1, nx - 1, params));
+            for (int x = 0; x < nx; x += std::max(nx - 1, 1)) {  // x = 0 and nx - 1 if distinct
+              T* e[kQ];
+              for (int q = 0; q < kQ; ++q) e[q] = p[q] + (wrap(x - kE[q][0], nx) + kE[q][0] - x);
+              tally_row(collide_row<T, kOp, kSmag>(e, x, x + 1, params));
+            }
+          }
+        }
+        tally.report(bad, first);
+      });
+  });
+  fix_solids<kOdd, false>(row_pointers);
   bad_cell_ = tally.cell;
   return static_cast<int>(std::min<long>(tally.bad, 1 << 30));
+}
+
+// Solid nodes in the AA kernels: instead of a masked collision (a blend per node, which GCC
+// leaves scalar), the unmasked vectorised kernel runs over every node, and solid nodes are
+// fixed up around it, run by run along x with the kernel's own row pointers: before the
+// kernel, the 19 values a solid node reads (p[q][x]) are saved and replaced by the rest state
+// (h = 0: rho = 1, u = 0, so the guard never fires there); after it, the saved values are
+// written uncollided to the slots the node writes (p[opp q][x]) -- exactly what the masked
+// kernel does. A node's 19 read slots are its 19 write slots and no other node's, so nothing
+// else sees the placeholder.
+template <class T>
+template <bool kOdd, bool kPark, class RowPointers>
+void LatticeSolver<T>::fix_solids(RowPointers&& row_pointers) {
+  const index_t count = static_cast<index_t>(solid_runs_.size());
+  const int nx = n_[0];
+  chunks(count, count < kSerialNodes / 64, [&](index_t s0, index_t s1) {
+    for (index_t s = s0; s < s1; ++s) {
+      const SolidRun& run = solid_runs_[s];
+      T* p[kQ];
+      row_pointers(run.row, p);
+      if (kOdd && (run.x0 == 0 || run.x1 == nx))  // a one-node run at a wrapped row end
+        for (int q = 0; q < kQ; ++q) p[q] += wrap(run.x0 - kE[q][0], nx) + kE[q][0] - run.x0;
+      const int len = run.x1 - run.x0;
+      T* saved = solid_saved_.data() + run.saved - run.x0;
+      for (int q = 0; q < kQ; ++q, saved += len) {
+        if constexpr (kPark) {
+          T* __restrict in = p[q];
+          for (int x = run.x0; x < run.x1; ++x) {
+            saved[x] = in[x];
+            in[x] = T(0);
+          }
+        } else {
+          T* __restrict out = p[kOpp[q]];
+          for (int x = run.x0; x < run.x1; ++x) out[x] = saved[x];
+        }
+      }
+    }
+  });
 }
 
 // Readable two-lattice reference: collide a -> b node by node, then pull b -> a.
 template <class T>
 int LatticeSolver<T>::run_reference() {
   GuardTally tally;
-  const index_t stride = nodes_;
+  const index_t stride = stride_;
   const CollisionParams<T> p = params_;
-  dispatch([&](auto op, auto sm, auto mk) {
+  dispatch(has_solid_, [&](auto op, auto sm, auto mk) {
     constexpr Collision kOp = decltype(op)::value;
     constexpr bool kSmag = decltype(sm)::value, kMask = decltype(mk)::value;
     chunks(nodes_, nodes_ < kSerialNodes, [&](index_t n0, index_t n1) {

@@ -44,6 +44,17 @@ void estimate_memory(const Scene& scene, ModulePlan& plan) {
     if (scene.output.particles_subsample > 0 && k < particles) bytes += particles * 16.0;  // hashes
     add_memory(plan, "solute particle cloud output", bytes);
   }
+  if (plan.dem) {
+    const double bodies = static_cast<double>(scene.particles.bodies.size());
+    // Rigid-body state and accumulators (~60 doubles), contact history (~12 contacts of ~25
+    // doubles), posed cores; the surface output: float points, velocity, ids, triangles.
+    add_memory(plan, "metaball particles (DEM state, contact history)", bodies * 3000.0);
+    if (scene.output.bodies_enabled && scene.output.body_surfaces) {
+      const double cells = scene.output.surface_cells;
+      const double vertices = 2.5 * cells * cells;  // closed mesh of a compact shape
+      add_memory(plan, "particle surface output", bodies * vertices * (24.0 + 8.0 + 3 * 8.0));
+    }
+  }
   // The program, its shared libraries (VTK, OSMesa) and allocator slack: calibrated so that
   // the default scene's estimate matches its measured peak resident size (162 MiB).
   add_memory(plan, "program and libraries", 50.0 * 1024 * 1024);
@@ -68,6 +79,7 @@ ModulePlan make_plan(const Scene& scene) {
   // the fluid).
   plan.lbm = scene.fluid.model == FlowModel::kLbm;
   plan.rwm = scene.solute.enabled;
+  plan.dem = scene.particles.enabled;
   plan.bin_concentration = plan.rwm && scene.output.write_concentration;
   plan.schedule = OutputSchedule(scene.numerics.steps, scene.numerics.dt, scene.output.every_steps,
                                  scene.output.every_time);
@@ -127,6 +139,20 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
        yes_no(plan.fluid_particle_coupling) + "  solute-particle " +
        yes_no(plan.solute_particle_coupling) + "  rwm " + yes_no(plan.rwm) +
        "  concentration binning " + (plan.bin_concentration ? "on output steps" : "off"));
+  if (plan.dem) {
+    const ParticlesConfig& p = scene.particles;
+    std::string shapes;
+    for (const ParticleShapeConfig& s : p.shapes)
+      shapes += (shapes.empty() ? "" : ", ") + s.name + " (R_eq " + brief(s.equivalent_radius) +
+                " m, " + std::to_string(s.contact.size()) + " core points, bounding radius " +
+                brief(s.contact.bounding_radius) + " m)";
+    line("particles: " + std::to_string(p.bodies.size()) + " bodies, shapes " + shapes +
+         ", R_s = " + brief(p.dilation_fraction) + " R_eq, " + std::to_string(p.walls.size()) +
+         " walls, gravity " + brief(p.forces.gravity.norm()) + " m/s^2");
+    line("        DEM dt = " + brief(p.dem_dt) + " s = " + brief(p.dem_dt / p.critical_dt) +
+         " x the critical step " + brief(p.critical_dt) + " s (allowed " + brief(p.safety) + "), " +
+         std::to_string(p.sub_steps) + " sub-steps per step");
+  }
   if (plan.rwm) {
     line("solute: " + std::to_string(s.particle_count()) + " particles in " +
          std::to_string(s.sources.size()) + " source(s), D = " + format_number(s.diffusion) +
@@ -150,6 +176,13 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
                    ? "subsample of " + std::to_string(scene.output.particles_subsample)
                    : std::string("all"))
             : std::string("off")));
+  if (plan.dem && scene.output.bodies_enabled)
+    line("        particles: centres" +
+         std::string(scene.output.body_surfaces
+                         ? " and surfaces (" + std::to_string(scene.output.surface_cells) +
+                               " cells across each shape)"
+                         : "") +
+         " as .vtp series");
   line("        " + plan.schedule.describe());
   if (scene.output.render) {
     const auto& r = scene.output.render_settings;

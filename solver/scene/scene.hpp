@@ -8,9 +8,15 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "solver/common/vec.hpp"
+#include "solver/dem/contact_law.hpp"
+#include "solver/dem/contact_shape.hpp"
+#include "solver/dem/forces.hpp"
+#include "solver/dem/metaball.hpp"
+#include "solver/dem/wall.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_domain.hpp"
@@ -46,6 +52,9 @@ struct FluidConfig {
   double shear_rate = 0.0;    // [1/s]
   // lbm: the solver's configuration (SI), validated; faces mapped from fluid.boundaries.
   lbm::LbmConfig lbm;
+  // Fluid density for the buoyancy of metaball particles [kg/m^3]: fluid.density, default 0
+  // (dry) for prescribed flows; the lbm density for lbm.
+  double density = 0.0;
   double max_speed(const struct DomainConfig& domain) const;  // largest |u| in the domain [m/s]
 };
 
@@ -76,6 +85,39 @@ struct SoluteConfig {
   long long particle_count() const;
 };
 
+// Metaball particles moved by the DEM (paper §2.2; docs/scene.md, "particles").
+struct ParticleShapeConfig {
+  std::string name;
+  std::filesystem::path file;      // resolved path of the shape file
+  double equivalent_radius = 0.0;  // [m]
+  Metaball shape;                  // scaled to equivalent_radius, shape-file frame [m]
+  dem::ContactShape contact;       // sphero-metaball core, principal frame
+};
+
+struct BodyConfig {
+  int shape = 0, material = 0;
+  Vec3 position = Vec3::Zero();                                     // centre of mass [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // principal frame -> world
+  Vec3 velocity = Vec3::Zero();                                     // [m/s]
+  Vec3 angular_velocity = Vec3::Zero();                             // world frame [rad/s]
+  bool fixed = false;
+};
+
+struct ParticlesConfig {
+  bool enabled = false;            // false without a particles section (no DEM)
+  double dilation_fraction = 0.2;  // R_s / R_eq
+  std::vector<ParticleShapeConfig> shapes;
+  std::vector<std::string> material_names;
+  std::vector<dem::Material> materials;
+  std::vector<BodyConfig> bodies;     // explicit bodies, then the fills, in file order
+  dem::BodyForces forces;             // gravity, buoyancy (fluid.density), Eq. 37 oscillation
+  std::vector<dem::PlaneWall> walls;  // particles.walls plus every non-periodic domain face
+  double dem_dt = 0.0;                // DEM sub-step [s] (numerics.dem_dt)
+  long long sub_steps = 1;            // numerics.dt / dem_dt
+  double safety = 0.2;                // numerics.dem_safety
+  double critical_dt = 0.0;           // critical DEM time step of the bodies [s]
+};
+
 struct OutputConfig {
   std::filesystem::path dir = "out";
   long long every_steps = 0;  // > 0: every N steps
@@ -85,6 +127,10 @@ struct OutputConfig {
   bool particles_enabled = true;
   long long particles_subsample = 0;  // 0 = all particles
   bool write_density = false;         // lbm only
+  // Metaball particles (scenes with a particles section): centres and surfaces as .vtp series.
+  bool bodies_enabled = false;
+  bool body_surfaces = true;
+  int surface_cells = 16;  // surface mesh: samples across the longest side of each shape
   // output.render: in-situ snapshots (off unless the section is present).
   bool render = false;
   vis::RenderSettings render_settings;
@@ -100,6 +146,7 @@ struct NumericsConfig {
 struct Scene {
   DomainConfig domain;
   FluidConfig fluid;
+  ParticlesConfig particles;
   SoluteConfig solute;
   OutputConfig output;
   NumericsConfig numerics;

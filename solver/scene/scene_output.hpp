@@ -35,6 +35,7 @@ class SceneOutput {
 
   const std::filesystem::path& dir() const { return dir_; }
   long long files_written() const { return files_written_; }
+  int step_digits() const { return width_; }  // zero-padded step numbers in file names
   static std::string series_file(const std::string& series, long long step, int width,
                                  const std::string& extension);
 

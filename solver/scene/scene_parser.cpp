@@ -9,6 +9,7 @@
 #include "solver/common/error.hpp"
 #include "solver/rwm/solute_sources.hpp"
 #include "solver/scene/json_reader.hpp"
+#include "solver/scene/particles_parser.hpp"
 
 namespace rwmi::scene {
 
@@ -194,7 +195,7 @@ void finish_lbm(const json& numerics, Scene& scene) {
   c.units.dt = scene.numerics.dt;
   JsonObject o(numerics, "numerics",
                {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
-                "precision", "streaming", "mach_limit"});
+                "precision", "streaming", "mach_limit", "dem_dt", "dem_safety"});
   if (o.has("collision"))
     c.collision = lbm::parse_collision(
         "numerics.collision", o.choice("collision", {"bgk", "trt", "regularized", "auto"}) == "auto"
@@ -223,16 +224,18 @@ FluidConfig read_fluid(const json& value, const DomainConfig& domain) {
     const json only_model = {{"model", value.at("model")}};
     model = JsonObject(only_model, "fluid", {"model"}).choice("model", models);
   }
-  std::vector<std::string> keys = {"model"};
+  std::vector<std::string> keys = {"model", "density"};
   if (model == "constant") keys.push_back("velocity");
   if (model == "poiseuille") keys.insert(keys.end(), {"flow_axis", "wall_axis", "max_velocity"});
   if (model == "shear") keys.insert(keys.end(), {"flow_axis", "wall_axis", "shear_rate"});
   if (model == "lbm") {
     f.model = FlowModel::kLbm;
     f.lbm = read_lbm_fluid(value, domain);
+    f.density = f.lbm.units.rho;
     return f;
   }
   JsonObject o(value, "fluid", keys);
+  f.density = o.number_or("density", 0.0, Range::non_negative("kg/m^3"));
   if (model == "zero") f.model = FlowModel::kZero;
   if (model == "constant") {
     f.model = FlowModel::kConstant;
@@ -405,7 +408,7 @@ SoluteConfig read_solute(const json& value, const DomainConfig& d, const fs::pat
 NumericsConfig read_numerics(const json& value) {
   JsonObject o(value, "numerics",
                {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
-                "precision", "streaming", "mach_limit"});
+                "precision", "streaming", "mach_limit", "dem_dt", "dem_safety"});
   NumericsConfig n;
   n.dt = o.number("dt", Range::positive("s"));
   if (o.has("end_time") == o.has("steps"))
@@ -434,7 +437,7 @@ NumericsConfig read_numerics(const json& value) {
 
 OutputConfig read_output(const json& value, const Scene& scene) {
   JsonObject o(value, "output",
-               {"dir", "every_steps", "every_time", "fields", "particles", "render"});
+               {"dir", "every_steps", "every_time", "fields", "particles", "bodies", "render"});
   OutputConfig out;
   out.dir = o.string_or("dir", "out");
   if (out.dir.empty()) throw InputError("output.dir", "\"\"", "a folder name");
@@ -486,6 +489,16 @@ OutputConfig read_output(const json& value, const Scene& scene) {
     out.particles_subsample = p.integer_or("subsample", 0, 0, kMaxParticles);
   }
   out.particles_enabled = out.particles_enabled && solute;
+  out.bodies_enabled = scene.particles.enabled;
+  if (o.has("bodies")) {
+    JsonObject b(value.at("bodies"), "output.bodies", {"enabled", "surfaces", "surface_cells"});
+    if (!scene.particles.enabled)
+      throw InputError("output.bodies", show(value.at("bodies")),
+                       "no such key without a particles section");
+    out.bodies_enabled = b.boolean_or("enabled", true);
+    out.body_surfaces = b.boolean_or("surfaces", true);
+    out.surface_cells = static_cast<int>(b.integer_or("surface_cells", 16, 8, 128));
+  }
   if (o.has("render")) {
     // `true` = all defaults, `false` = off, an object = vis::parse_render_settings (docs/vis.md).
     const json& render = value.at("render");
@@ -499,13 +512,19 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   return out;
 }
 
-void read_particles(const json& value) {
-  if (!value.is_array())
-    throw InputError("particles", show(value), "an array of metaball particles ([] for none)");
-  if (!value.empty())
-    throw InputError("particles", std::to_string(value.size()) + " particle(s)",
-                     "an empty array: metaball particles (DEM, coupling) arrive with a later "
-                     "version of rwmi");
+// Metaball particles run dry or in a quiescent fluid (buoyancy) in this version: the
+// fluid-particle and solute-particle couplings (paper §2.4) are not built yet, so a scene that
+// would need them is refused rather than run with particles the fluid and solute cannot see.
+void check_particle_combination(const Scene& scene) {
+  if (!scene.particles.enabled) return;
+  if (scene.solute.enabled)
+    throw InputError("particles", "a particles section together with a solute section",
+                     "particles without solute: the solute-particle coupling (paper §2.4, cases "
+                     "I-IV) is not part of this version of rwmi");
+  if (scene.fluid.model != FlowModel::kZero)
+    throw InputError("fluid.model", std::string("\"") + flow_model_name(scene.fluid.model) + "\"",
+                     "\"zero\" with particles: the fluid-particle coupling (paper §2.4) is not "
+                     "part of this version of rwmi (fluid.density still gives buoyancy)");
 }
 
 }  // namespace
@@ -571,10 +590,14 @@ Scene build_scene(const json& value, const fs::path& base_dir) {
   scene.source = value;
   scene.domain = read_domain(top.raw("domain"));
   scene.fluid = read_fluid(top.has("fluid") ? value.at("fluid") : json::object(), scene.domain);
-  if (top.has("particles")) read_particles(value.at("particles"));
+  if (top.has("particles"))
+    scene.particles =
+        read_particles(value.at("particles"), scene.domain, scene.fluid.density, base_dir);
   if (top.has("solute")) scene.solute = read_solute(value.at("solute"), scene.domain, base_dir);
+  check_particle_combination(scene);
   scene.numerics = read_numerics(top.raw("numerics"));
   finish_lbm(value.at("numerics"), scene);
+  finish_dem(value.at("numerics"), scene);
   scene.output = read_output(top.has("output") ? value.at("output") : json::object(), scene);
   return scene;
 }

@@ -10,6 +10,8 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_sources.hpp"
+#include "solver/scene/body_output.hpp"
+#include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_output.hpp"
 #include "vis/movie.hpp"
 #include "vis/snapshot.hpp"
@@ -50,7 +52,28 @@ Simulation::Simulation(const Scene& scene)
     fluid_ = lbm::LbmSolver::create(scene.fluid.lbm);
     if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
   }
+  dem_ = make_dem_system(scene);
+  if (dem_) {
+    dem_->config().dt = scene.particles.dem_dt;
+    dem_->compute_forces();
+    dem_totals_.bodies = dem_->bodies().size();
+  }
   inject_sources();
+}
+
+void Simulation::advance_particles() {
+  Stopwatch clock;
+  const long long n = scene_.particles.sub_steps;
+  for (long long s = 0; s < n; ++s) {
+    dem_->step();
+    const dem::ContactStats& st = dem_->stats();
+    dem_totals_.contacts += static_cast<double>(st.contacts);
+    dem_totals_.approximate += st.approximate;
+    dem_totals_.failed += st.failed;
+    dem_totals_.max_overlap_ratio = std::max(dem_totals_.max_overlap_ratio, st.max_overlap_ratio);
+  }
+  dem_totals_.dem_steps += n;
+  dem_wall_s_ += clock.seconds();
 }
 
 FluidFields Simulation::fluid_fields() {
@@ -96,6 +119,7 @@ void Simulation::advance() {
     if (scene_.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
     fluid_wall_s_ += clock.seconds();
   }
+  if (dem_) advance_particles();
   if (scene_.solute.enabled)
     random_walk_step(particles_, sampler_, domain_, walk_, static_cast<std::uint64_t>(step_),
                      ledger_);
@@ -125,6 +149,16 @@ void Simulation::check_state() const {
                          std::to_string(bad) + " solute particle position(s) are not finite",
                          "check the flow velocity and numerics.dt");
   }
+  if (dem_) check_bodies();
+}
+
+void Simulation::check_bodies() const {
+  const dem::RigidBodies& b = dem_->bodies();
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (!b.position[i].allFinite() || !b.velocity[i].allFinite())
+      throw NumericalError(step_, "particle " + std::to_string(i),
+                           "the position or velocity of a metaball particle is not finite",
+                           "lower numerics.dem_dt or numerics.dem_safety, or the stiffness");
 }
 
 std::string RunSummary::text() const {
@@ -141,6 +175,26 @@ std::string RunSummary::text() const {
                   steps / fluid_wall_s);
     out += line;
   }
+  if (particles) {
+    const Particles& p = *particles;
+    std::snprintf(line, sizeof line,
+                  "particles (dem): %zu bodies, %lld DEM steps in %.3f s (%.1f steps/s, %.3g "
+                  "contacts/s), approximate solves %zu, failed %zu, max overlap %.3f R_s\n",
+                  p.bodies, p.dem_steps, dem_wall_s, dem_wall_s > 0 ? p.dem_steps / dem_wall_s : 0,
+                  dem_wall_s > 0 ? p.contacts / dem_wall_s : 0, p.approximate, p.failed,
+                  p.max_overlap_ratio);
+    out += line;
+    std::snprintf(line, sizeof line,
+                  "particles at the end: kinetic energy %.4g J, max overlap %.3g R_s",
+                  p.kinetic_energy_j, p.final_overlap_ratio);
+    out += line;
+    if (std::isfinite(p.packing_fraction)) {
+      std::snprintf(line, sizeof line, ", bed height %.4g m, packing fraction %.3f", p.bed_height_m,
+                    p.packing_fraction);
+      out += line;
+    }
+    out += "\n";
+  }
   if (frames > 0) {
     std::snprintf(line, sizeof line,
                   "render: %lld snapshot(s) in %.3f s (%.0f ms per frame incl. movie), %.1f%% of "
@@ -156,27 +210,45 @@ std::string RunSummary::text() const {
 nlohmann::json RunSummary::to_json() const {
   nlohmann::json left = nlohmann::json::object();
   for (int f = 0; f < 6; ++f) left[face_name(f)] = ledger.left[f];
-  return {{"steps", steps},
-          {"simulated_time_s", simulated_time_s},
-          {"wall_time_s", wall_s},
-          {"walk_wall_time_s", walk_wall_s},
-          {"output_wall_time_s", output_wall_s},
-          {"fluid_wall_time_s", fluid_wall_s},
-          {"render_wall_time_s", render_wall_s},
-          {"render_share", render_share()},
-          {"snapshots", frames},
-          {"movie", movie},
-          {"particle_steps", particle_steps},
-          {"particle_steps_per_s", particle_steps_per_s()},
-          {"steps_per_s", steps_per_s()},
-          {"threads", threads},
-          {"output_steps", outputs},
-          {"ledger",
-           {{"injected", ledger.injected},
-            {"present", ledger.present},
-            {"left", left},
-            {"removed", ledger.removed},
-            {"balanced", ledger.balanced()}}}};
+  nlohmann::json out = {{"steps", steps},
+                        {"simulated_time_s", simulated_time_s},
+                        {"wall_time_s", wall_s},
+                        {"walk_wall_time_s", walk_wall_s},
+                        {"output_wall_time_s", output_wall_s},
+                        {"fluid_wall_time_s", fluid_wall_s},
+                        {"render_wall_time_s", render_wall_s},
+                        {"render_share", render_share()},
+                        {"snapshots", frames},
+                        {"movie", movie},
+                        {"particle_steps", particle_steps},
+                        {"particle_steps_per_s", particle_steps_per_s()},
+                        {"steps_per_s", steps_per_s()},
+                        {"threads", threads},
+                        {"output_steps", outputs},
+                        {"ledger",
+                         {{"injected", ledger.injected},
+                          {"present", ledger.present},
+                          {"left", left},
+                          {"removed", ledger.removed},
+                          {"balanced", ledger.balanced()}}}};
+  if (particles) {
+    const Particles& p = *particles;
+    out["dem_wall_time_s"] = dem_wall_s;
+    out["particles"] = {
+        {"bodies", p.bodies},
+        {"dem_steps", p.dem_steps},
+        {"dem_steps_per_s", dem_wall_s > 0 ? p.dem_steps / dem_wall_s : 0.0},
+        {"contacts_per_s", dem_wall_s > 0 ? p.contacts / dem_wall_s : 0.0},
+        {"approximate_solves", p.approximate},
+        {"failed_solves", p.failed},
+        {"max_overlap_ratio", p.max_overlap_ratio},
+        {"final_overlap_ratio", p.final_overlap_ratio},
+        {"kinetic_energy_J", p.kinetic_energy_j},
+        {"bed_height_m", p.bed_height_m},
+        {"packing_fraction", std::isfinite(p.packing_fraction) ? nlohmann::json(p.packing_fraction)
+                                                               : nlohmann::json(nullptr)}};
+  }
+  return out;
 }
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
@@ -202,11 +274,21 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     binned_step = sim.step();
     return *binned;
   };
+  // Metaball particles: surface meshes once per shape, for the .vtp series and the snapshots.
+  std::vector<ShapeMesh> meshes;
+  const bool draw_bodies = scene.output.render && scene.output.render_settings.particles;
+  if (sim.dem() && ((scene.output.bodies_enabled && scene.output.body_surfaces) || draw_bodies))
+    meshes = shape_meshes(scene, scene.output.surface_cells);
+  std::unique_ptr<BodyOutput> body_output;
+  if (sim.dem() && scene.output.bodies_enabled)
+    body_output = std::make_unique<BodyOutput>(dir, output.step_digits(),
+                                               scene.output.body_surfaces ? &meshes : nullptr);
   auto write_output = [&]() {
     Stopwatch clock;
     sim.check_state();
     const auto& c = plan.bin_concentration ? concentration() : kNoField;
     output.write(sim.step(), sim.time(), sim.particles(), c, sim.fluid_fields());
+    if (body_output) body_output->write(sim.step(), sim.time(), *sim.dem());
     ++summary.outputs;
     summary.output_wall_s += clock.seconds();
   };
@@ -217,6 +299,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     snapshots = std::make_unique<vis::SnapshotRenderer>(
         scene.output.render_settings, vis::GridGeometry{sim.grid().n, sim.grid().lo, sim.grid().dx},
         dir.string());
+  if (snapshots && sim.dem() && draw_bodies) {
+    std::vector<int> shape_ids;
+    for (const ShapeMesh& m : meshes)
+      shape_ids.push_back(snapshots->add_shape(m.vertices, m.triangles));
+    for (std::size_t i = 0; i < sim.dem()->bodies().size(); ++i)
+      snapshots->add_body(shape_ids[sim.dem()->bodies().shape[i]]);
+  }
   auto render = [&]() {
     if (!snapshots || !snapshots->due(static_cast<long>(sim.step()))) return;
     Stopwatch clock;
@@ -230,6 +319,11 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                         vis::FieldView((*fluid.velocity)[2])};
     const SoluteParticles& p = sim.particles();
     frame.solute = {p.x.data(), p.y.data(), p.z.data(), p.size()};
+    if (sim.dem() && draw_bodies)
+      for (std::size_t i = 0; i < sim.dem()->bodies().size(); ++i) {
+        const Pose pose = sim.dem()->shape_frame_pose(i);
+        frame.body_poses.push_back({pose.position, pose.orientation});
+      }
     snapshots->write(frame);
     ++summary.frames;
     summary.render_wall_s += clock.seconds();
@@ -242,9 +336,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   for (long long step = 1; step <= scene.numerics.steps; ++step) {
     Stopwatch clock;
     summary.particle_steps += static_cast<double>(sim.particles().size());
-    const double fluid_before = sim.fluid_wall_s();
+    const double others_before = sim.fluid_wall_s() + sim.dem_wall_s();
     sim.advance();
-    summary.walk_wall_s += clock.seconds() - (sim.fluid_wall_s() - fluid_before);
+    summary.walk_wall_s +=
+        clock.seconds() - (sim.fluid_wall_s() + sim.dem_wall_s() - others_before);
     if (plan.schedule.writes_at(step)) write_output();
     render();
     if (options.log) progress.update(step);
@@ -256,6 +351,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     summary.render_wall_s += clock.seconds();
   }
   summary.fluid_wall_s = sim.fluid_wall_s();
+  summary.dem_wall_s = sim.dem_wall_s();
+  if (sim.dem()) {
+    RunSummary::Particles particles = sim.dem_totals();
+    particles.kinetic_energy_j = dem::total_kinetic_energy(sim.dem()->bodies());
+    particles.final_overlap_ratio = sim.dem()->stats().max_overlap_ratio;
+    const BedReport bed = bed_packing(*sim.dem(), scene);
+    particles.packing_fraction = bed.packing_fraction;
+    particles.bed_height_m = bed.bed_height;
+    summary.particles = particles;
+  }
 
   summary.steps = scene.numerics.steps;
   summary.simulated_time_s = sim.time();

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/dem/dem_system.hpp"
 #include "solver/lbm/lbm_solver.hpp"
 #include "solver/rwm/node_grid.hpp"
 #include "solver/rwm/random_walk.hpp"
@@ -40,6 +41,7 @@ struct RunSummary {
   double walk_wall_s = 0.0;     // the random-walk steps only
   double fluid_wall_s = 0.0;    // the lattice Boltzmann steps (lbm scenes)
   double render_wall_s = 0.0;   // in-situ snapshots and the movie
+  double dem_wall_s = 0.0;      // the DEM sub-steps (scenes with particles)
   long long frames = 0;         // snapshots written
   std::string movie;            // the movie file, when one was encoded
   double output_wall_s = 0.0;   // binning and writing
@@ -47,6 +49,19 @@ struct RunSummary {
   long long outputs = 0;
   int threads = 1;
   SoluteLedger ledger;
+  // Metaball particles (scenes with a particles section).
+  struct Particles {
+    std::size_t bodies = 0;
+    long long dem_steps = 0;
+    double contacts = 0.0;  // summed over DEM steps
+    std::size_t approximate = 0, failed = 0;
+    double max_overlap_ratio = 0.0;    // max over the run of delta / R_s
+    double final_overlap_ratio = 0.0;  // max delta / R_s at the end
+    double kinetic_energy_j = 0.0;     // at the end
+    double packing_fraction = 0.0;     // of the settled bed (NaN without axis-aligned gravity)
+    double bed_height_m = 0.0;
+  };
+  std::optional<Particles> particles;
 
   double particle_steps_per_s() const { return walk_wall_s > 0 ? particle_steps / walk_wall_s : 0; }
   double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0; }
@@ -68,19 +83,26 @@ class Simulation {
   lbm::LbmSolver* fluid() const { return fluid_.get(); }
   // Its SI density and velocity for output (empty unless lbm; cached by the solver per step).
   FluidFields fluid_fields();
+  // The DEM (null without particles).
+  dem::DemSystem* dem() const { return dem_.get(); }
+  double dem_wall_s() const { return dem_wall_s_; }
+  // DEM totals so far (steps, contacts, approximate and failed solves, largest overlap).
+  const RunSummary::Particles& dem_totals() const { return dem_totals_; }
   long long step() const { return step_; }
   double time() const { return static_cast<double>(step_) * scene_.numerics.dt; }
 
-  void advance();  // one time step: lbm (if any), then the solute
+  void advance();  // one time step: lbm (if any), the DEM sub-steps (if any), then the solute
   double fluid_wall_s() const { return fluid_wall_s_; }
   // Concentration (kg/m^3) on the nodes, Eq. 16, with the scene's binning.
   const std::vector<double>& bin_concentration();
-  // Throws NumericalError unless injected = present + left + removed, and when a particle
-  // position is not finite.
+  // Throws NumericalError unless injected = present + left + removed, and when a solute
+  // particle position or a metaball particle's position or velocity is not finite.
   void check_state() const;
 
  private:
   void inject_sources();
+  void advance_particles();  // the DEM sub-steps of one time step
+  void check_bodies() const;
 
   Scene scene_;
   SoluteDomain domain_;
@@ -88,6 +110,9 @@ class Simulation {
   VelocitySampler sampler_;
   std::unique_ptr<lbm::LbmSolver> fluid_;
   double fluid_wall_s_ = 0.0;
+  std::unique_ptr<dem::DemSystem> dem_;
+  double dem_wall_s_ = 0.0;
+  RunSummary::Particles dem_totals_;
   RandomWalkParams walk_;
   SoluteParticles particles_;
   SoluteLedger ledger_;

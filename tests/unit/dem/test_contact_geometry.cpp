@@ -19,11 +19,13 @@ namespace {
 struct Posed {
   ContactShape shape;
   std::vector<Vec3> world;
-  CoreView view() const { return core_view(shape, world.data()); }
+  Vec3 position;
+  Mat3 rotation;
+  CoreView view() const { return core_view(shape, world.data(), position, rotation); }
 };
 
 Posed pose(const ContactShape& s, const Vec3& x, const Quat& q) {
-  Posed p{s, std::vector<Vec3>(s.size())};
+  Posed p{s, std::vector<Vec3>(s.size()), x, q.toRotationMatrix()};
   pose_core_points(s, x, q.toRotationMatrix(), p.world.data());
   return p;
 }
@@ -160,10 +162,10 @@ TEST(ContactGeometry, RandomMetaballPairsMatchBruteForce) {
       st.max_normal_error);
   EXPECT_GT(st.poses, 50);
   EXPECT_EQ(st.failed, 0);
-  // Issue 5 asks for overlap error < 1% of R_s and normal error < 0.01. These random cores are
-  // non-convex (2-4 points with waists), and a local closest-point pair that is not the global
-  // one can be found (~1 solve in 300 here, see docs/dem.md); allow 1% of the solves to miss.
-  EXPECT_LE(st.outside_tolerance, st.solves / 100) << "approximate " << st.approximate;
+  // Issue 5: overlap error < 1% of R_s and normal error < 0.01 for every solve (cold and warm);
+  // these random cores are non-convex (2-4 points with waists), so this needs the global cold
+  // start and the global check of warm solutions. The reference's own error is ~1e-5 R.
+  EXPECT_EQ(st.outside_tolerance, 0) << "approximate " << st.approximate;
 }
 
 TEST(ContactGeometry, MetaballOnPlaneMatchesSampling) {

@@ -93,6 +93,37 @@ TEST(Streaming, FastEqualsReferenceWithSolidNodesFloat) {
   EXPECT_LT(max_difference(c, &solid, 40), kFloatTol);
 }
 
+// Rows long enough for the vectorised x loop (16 floats or 8 doubles per vector, plus the
+// remainder loop) with solid nodes scattered through them, so that the masked (blend) form of
+// the AA kernels is compared node by node with the reference in both phases.
+TEST(Streaming, FastEqualsReferenceWithScatteredSolidsInLongRows) {
+  for (Precision precision : {Precision::kFloat, Precision::kDouble}) {
+    for (Collision op : {Collision::kTrt, Collision::kRegularized}) {
+      LbmConfig c = base_config(op, precision);
+      c.cells = {37, 4, 3};
+      c.body_acceleration = Vec3(1e-5, -2e-6, 0);
+      std::vector<std::uint8_t> solid(37 * 4 * 3, 0);
+      for (std::size_t n = 0; n < solid.size(); ++n) solid[n] = (n * 7) % 11 == 0;  // ~9 %
+      solid[0] = solid[36] = 1;  // both row ends (the x-wrapped nodes of the odd step)
+      const double tol = precision == Precision::kFloat ? kFloatTol : kDoubleTol;
+      EXPECT_LT(max_difference(c, &solid, 30), tol) << to_string(op);
+    }
+  }
+}
+
+// Degenerate rows: N_x = 1 (every node is both row ends) and N_x = 2 (no interior), as used by
+// the quasi-1D validation cases.
+TEST(Streaming, FastEqualsReferenceForOneAndTwoNodeRows) {
+  for (int nx : {1, 2}) {
+    LbmConfig c = base_config(Collision::kTrt, Precision::kDouble);
+    c.cells = {nx, 5, 6};
+    c.faces[4].kind = BoundaryKind::kNoSlip;
+    c.faces[5].kind = BoundaryKind::kMovingWall;
+    c.faces[5].velocity = Vec3(0.02, 0.01, 0.0);
+    EXPECT_LT(max_difference(c, nullptr, 30), kDoubleTol) << "N_x = " << nx;
+  }
+}
+
 TEST(Streaming, ParticleLinksAgreeAndReportMomentum) {
   for (Streaming scheme : {Streaming::kFast, Streaming::kReference}) {
     LbmConfig c = base_config(Collision::kTrt, Precision::kDouble);

@@ -46,7 +46,6 @@ fs::path fresh_dir(const std::string& name) {
 const char* kSmallScene = R"({
   "domain": {"min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "dx": 1e-3},
   "fluid": {"model": "constant", "velocity": [1, 0, 0]},
-  "particles": [],
   "solute": {"diffusion": 1e-4, "sources": [
     {"type": "point", "position": [0.005, 0.005, 0.005], "count": 2000}]},
   "output": {"dir": "result", "every_steps": 5, "particles": {"subsample": 100}},
@@ -254,4 +253,33 @@ TEST(RwmiCli, DefaultLikeSceneWritesSnapshotsAndMovie) {
   const bool ogv = fs::exists(dir / "result" / "movie.ogv");
   EXPECT_TRUE(mp4 || ogv);
   EXPECT_GT(fs::file_size(dir / "result" / (mp4 ? "movie.mp4" : "movie.ogv")), 1000u);
+}
+
+// The dry DEM scene: `check` refuses a DEM step above the critical one (exit 2, the key, the
+// allowed value, nothing written); a short run writes the particle series and draws the
+// particle surfaces into the snapshots.
+TEST(RwmiCli, ParticleSceneChecksTheDemStepAndWritesSurfaces) {
+  const fs::path dir = fresh_dir("particles");
+  const std::string scene = std::string("'") + RWMI_SCENES_DIR + "/dem_pour.json'";
+  const Result bad = rwmi("check " + scene + " --set numerics.dem_dt=1e-3 --set output.dir=x", dir);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("numerics.dem_dt"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("critical step"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  const Result ok = rwmi("check " + scene, dir);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("particles: 500 bodies"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("sub-steps per step"), std::string::npos) << ok.output;
+
+  const Result r =
+      rwmi("run " + scene +
+               " --out result --set particles.fill.0.count=10 --set numerics.end_time=0.02 "
+               "--set output.every_time=0.01 --set output.render.every=10 "
+               "--set output.render.size=[160,120] --set output.render.movie=false",
+           dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("particles (dem): 10 bodies"), std::string::npos) << r.output;
+  for (const char* f : {"particles.pvd", "particle_surfaces.pvd", "particles_000020.vtp",
+                        "particle_surfaces_000020.vtp", "snapshots/frame_00000020.png"})
+    EXPECT_GT(fs::file_size(dir / "result" / f), 200u) << f;
 }

@@ -8,10 +8,13 @@
 
 #include "solver/common/error.hpp"
 #include "solver/scene/scene_parser.hpp"
+#include "tests/unit/scene/scene_test_helpers.hpp"
 
 using namespace rwmi;
 using namespace rwmi::scene;
 using nlohmann::json;
+using rwmi::scene::testing::contains;
+using rwmi::scene::testing::error_of;
 
 namespace {
 
@@ -20,7 +23,6 @@ json valid_scene() {
   return json::parse(R"({
     "domain": {"min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "dx": 1e-3},
     "fluid": {"model": "constant", "velocity": [1, 0, 0]},
-    "particles": [],
     "solute": {"diffusion": 1e-3, "sources": [
       {"type": "point", "position": [0.005, 0.005, 0.005], "count": 100}]},
     "output": {"dir": "out/test", "every_steps": 5},
@@ -28,16 +30,6 @@ json valid_scene() {
   })");
 }
 
-// The InputError of building `scene`, which must fail.
-InputError error_of(const json& scene) {
-  try {
-    build_scene(scene, ".");
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "scene was accepted: " << scene.dump();
-  return InputError("", "", "");
-}
 
 InputError error_of_override(const std::string& assignment) {
   json scene = valid_scene();
@@ -51,9 +43,6 @@ InputError error_of_override(const std::string& assignment) {
   return InputError("", "", "");
 }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 }  // namespace
 
@@ -123,7 +112,7 @@ TEST(SceneParser, WrongTypeNamesPathValueAndType) {
 
   scene = valid_scene();
   scene["particles"] = json::object();
-  EXPECT_EQ(error_of(scene).key(), "particles");
+  EXPECT_EQ(error_of(scene).key(), "particles.shapes");
 }
 
 TEST(SceneParser, MissingRequiredKey) {
@@ -247,12 +236,12 @@ TEST(SceneParser, InconsistentValues) {
   EXPECT_EQ(e.value(), "0.006");
 }
 
-TEST(SceneParser, ParticlesMustBeEmptyForNow) {
+TEST(SceneParser, ParticlesSectionIsAnObject) {
   json scene = valid_scene();
-  scene["particles"] = json::array({json::object()});
+  scene["particles"] = json::array();
   const InputError e = error_of(scene);
   EXPECT_EQ(e.key(), "particles");
-  EXPECT_TRUE(contains(e.valid(), "later")) << e.what();
+  EXPECT_TRUE(contains(e.valid(), "object")) << e.what();
 }
 
 TEST(SceneParser, SourcesOfEveryKind) {

@@ -1,0 +1,107 @@
+#include "solver/dem/placement.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace rwmi::dem {
+namespace {
+
+// Uniform cells of at least the largest diameter: a new sphere can only overlap spheres whose
+// centres lie in its own or the 26 neighbouring cells.
+class SphereGrid {
+ public:
+  SphereGrid(const Vec3& lo, const Vec3& hi, double cell) : lo_(lo), cell_(cell) {
+    for (int a = 0; a < 3; ++a)
+      n_[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / cell)));
+    cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+  }
+  void add(const Sphere& s) {
+    spheres_.push_back(s);
+    cells_[index(cell_of(s.centre))].push_back(static_cast<int>(spheres_.size() - 1));
+  }
+  bool free(const Sphere& s) const {
+    const std::array<int, 3> c = cell_of(s.centre);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<int, 3> q = {c[0] + dx, c[1] + dy, c[2] + dz};
+          if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n_[0] || q[1] >= n_[1] || q[2] >= n_[2])
+            continue;
+          for (int k : cells_[index(q)]) {
+            const double r = spheres_[k].radius + s.radius;
+            if ((spheres_[k].centre - s.centre).squaredNorm() < r * r) return false;
+          }
+        }
+    return true;
+  }
+
+ private:
+  std::array<int, 3> cell_of(const Vec3& x) const {
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / cell_)), 0, n_[a] - 1);
+    return c;
+  }
+  std::size_t index(const std::array<int, 3>& c) const {
+    return static_cast<std::size_t>(c[0]) + n_[0] * (static_cast<std::size_t>(c[1]) + n_[1] * c[2]);
+  }
+  Vec3 lo_;
+  double cell_;
+  std::array<int, 3> n_{};
+  std::vector<std::vector<int>> cells_;
+  std::vector<Sphere> spheres_;
+};
+
+}  // namespace
+
+std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
+                                         const std::vector<double>& radii, std::uint64_t seed,
+                                         const std::vector<Sphere>& occupied, int attempts) {
+  double largest = 0.0;
+  for (double r : radii) largest = std::max(largest, r);
+  for (const Sphere& s : occupied) largest = std::max(largest, s.radius);
+  // Occupied spheres may lie outside the region: the grid covers both (clamped cells).
+  SphereGrid grid(lo, hi, std::max(2.0 * largest, 1e-300));
+  for (const Sphere& s : occupied) grid.add(s);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Largest first (the big holes are taken before small spheres fragment the space), the
+  // result in the given order.
+  std::vector<std::size_t> order(radii.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return radii[a] > radii[b]; });
+  std::vector<Vec3> placed_at(radii.size());
+  std::size_t placed_count = 0;
+  for (std::size_t k : order) {
+    const double r = radii[k];
+    bool placed = false;
+    for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
+      Vec3 x;
+      for (int a = 0; a < 3; ++a)
+        x[a] = lo[a] + r + unit(rng) * std::max(0.0, hi[a] - lo[a] - 2 * r);
+      const Sphere s{x, r};
+      if (grid.free(s)) {
+        grid.add(s);
+        placed_at[k] = x;
+        placed = true;
+      }
+    }
+    if (!placed) break;
+    ++placed_count;
+  }
+  if (placed_count < radii.size()) placed_at.resize(placed_count);  // fewer: a failure
+  return placed_at;
+}
+
+Eigen::Quaterniond random_orientation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  Eigen::Quaterniond q;
+  do {
+    q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng));
+  } while (q.norm() < 1e-6);
+  return q.normalized();
+}
+
+}  // namespace rwmi::dem

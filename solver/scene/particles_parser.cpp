@@ -1,0 +1,353 @@
+#include "solver/scene/particles_parser.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "solver/common/error.hpp"
+#include "solver/dem/contact_shape_metaball.hpp"
+#include "solver/dem/mass_properties.hpp"
+#include "solver/dem/placement.hpp"
+#include "solver/dem/shape_bounds.hpp"
+#include "solver/dem/shape_file.hpp"
+#include "solver/dem/time_step.hpp"
+#include "solver/scene/json_reader.hpp"
+#include "solver/scene/particle_system.hpp"
+
+namespace rwmi::scene {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const char* const kFaceKeys[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+
+std::string show_vec(const Vec3& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
+         "]";
+}
+
+const json& array_at(const json& value, const std::string& path) {
+  if (!value.is_array() || value.empty()) throw InputError(path, show(value), "a non-empty array");
+  return value;
+}
+
+std::string item(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+// A relative shape file is looked up next to the scene file, then in the working directory.
+fs::path resolve_file(const std::string& name, const fs::path& base_dir, const std::string& key) {
+  const fs::path file(name);
+  if (file.is_absolute()) {
+    if (fs::is_regular_file(file)) return file;
+  } else {
+    for (const fs::path& dir : {base_dir, fs::current_path()})
+      if (fs::is_regular_file(dir / file)) return dir / file;
+  }
+  throw InputError(key, "\"" + name + "\"",
+                   "a readable shape file (relative paths are looked up in " + base_dir.string() +
+                       " and in the working directory)");
+}
+
+ParticleShapeConfig read_shape(const json& value, const std::string& path, double dilation,
+                               const fs::path& base_dir) {
+  JsonObject o(value, path, {"name", "file", "equivalent_radius"});
+  ParticleShapeConfig s;
+  s.name = o.string("name");
+  s.file = resolve_file(o.string("file"), base_dir, o.key_path("file"));
+  s.equivalent_radius = o.number("equivalent_radius", Range::positive("m"));
+  ShapeFile file;
+  try {
+    file = read_shape_file(s.file.string());
+  } catch (const InputError& e) {
+    throw InputError(o.key_path("file"), "\"" + s.file.string() + "\"",
+                     std::string("a valid rwmi-metaball shape file (") + e.what() + ")");
+  }
+  s.shape = scaled_to_equivalent_radius(file.shape, s.equivalent_radius);
+  s.contact = dem::contact_shape_from_metaball(s.shape, dilation * s.equivalent_radius);
+  dem::tighten_bounding_radius(s.contact);
+  return s;
+}
+
+dem::Material read_material(const json& value, const std::string& path, std::string& name) {
+  JsonObject o(value, path,
+               {"name", "density", "normal_stiffness", "tangential_stiffness_ratio", "restitution",
+                "friction", "rolling_friction"});
+  dem::Material m;
+  name = o.string("name");
+  m.density = o.number_or("density", m.density, Range::positive("kg/m^3"));
+  m.normal_stiffness = o.number_or("normal_stiffness", m.normal_stiffness, Range::positive("N/m"));
+  m.tangential_stiffness_ratio = o.number_or(
+      "tangential_stiffness_ratio", m.tangential_stiffness_ratio, Range::between(0, 10, ""));
+  Range restitution = Range::between(0, 1, "");
+  restitution.min_inclusive = false;
+  m.restitution = o.number_or("restitution", m.restitution, restitution);
+  m.friction = o.number_or("friction", m.friction, Range::non_negative(""));
+  m.rolling_friction = o.number_or("rolling_friction", m.rolling_friction, Range::non_negative(""));
+  dem::validate_material(m, path);
+  return m;
+}
+
+// Index of `name` in `names`, or an InputError listing them.
+int lookup(const std::vector<std::string>& names, const std::string& name, const std::string& key,
+           const char* what) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  throw InputError(key, "\"" + name + "\"",
+                   std::string("the name of one of the ") + what + ": " + one_of(names));
+}
+
+std::vector<std::string> shape_names(const ParticlesConfig& p) {
+  std::vector<std::string> names;
+  for (const auto& s : p.shapes) names.push_back(s.name);
+  return names;
+}
+
+int material_of(JsonObject& o, const ParticlesConfig& p) {
+  if (!o.has("material")) return 0;
+  return lookup(p.material_names, o.string("material"), o.key_path("material"), "materials");
+}
+
+// A unit quaternion [w, x, y, z] of the shape file's frame, as the principal frame's orientation.
+Eigen::Quaterniond read_orientation(JsonObject& o, const dem::ContactShape& shape) {
+  if (!o.has("orientation")) return shape.shape_to_principal.conjugate();
+  const json& q = o.raw("orientation");
+  const std::string key = o.key_path("orientation");
+  if (!q.is_array() || q.size() != 4)
+    throw InputError(key, show(q), "a quaternion [w, x, y, z] (normalised on reading)");
+  Eigen::Quaterniond r(
+      number_at(q[0], key + "[0]", Range::any("")), number_at(q[1], key + "[1]", Range::any("")),
+      number_at(q[2], key + "[2]", Range::any("")), number_at(q[3], key + "[3]", Range::any("")));
+  if (!(r.norm() > 1e-12)) throw InputError(key, show(q), "a non-zero quaternion");
+  // x_world = q_file x_file and x_file = R^-1 (x_principal - t): the principal orientation is
+  // q_file * shape_to_principal^-1.
+  return (r.normalized() * shape.shape_to_principal.conjugate()).normalized();
+}
+
+// The bounding sphere of a body must lie inside the domain on every non-periodic axis.
+void check_inside(const DomainConfig& d, const Vec3& x, double radius, const std::string& key) {
+  for (int a = 0; a < 3; ++a) {
+    if (d.faces[2 * a] == FaceBoundary::kPeriodic) {
+      if (x[a] < d.min[a] || x[a] > d.max[a])
+        throw InputError(key, show_vec(x), "a centre inside the domain along the periodic axis");
+      continue;
+    }
+    if (x[a] - radius < d.min[a] || x[a] + radius > d.max[a])
+      throw InputError(key, show_vec(x),
+                       "a centre at least the bounding radius " + format_number(radius) +
+                           " m away from the domain walls " + show_vec(d.min) + " to " +
+                           show_vec(d.max) + " m");
+  }
+}
+
+BodyConfig read_body(const json& value, const std::string& path, const ParticlesConfig& p,
+                     const DomainConfig& d) {
+  JsonObject o(
+      value, path,
+      {"shape", "material", "position", "orientation", "velocity", "angular_velocity", "fixed"});
+  BodyConfig b;
+  b.shape = lookup(shape_names(p), o.string("shape"), o.key_path("shape"), "particles.shapes");
+  b.material = material_of(o, p);
+  const dem::ContactShape& shape = p.shapes[b.shape].contact;
+  b.position = o.vec3("position", Range::any("m"));
+  check_inside(d, b.position, shape.bounding_radius, o.key_path("position"));
+  b.orientation = read_orientation(o, shape);
+  b.velocity = o.vec3_or("velocity", Vec3::Zero(), Range::any("m/s"));
+  b.angular_velocity = o.vec3_or("angular_velocity", Vec3::Zero(), Range::any("rad/s"));
+  b.fixed = o.boolean_or("fixed", false);
+  return b;
+}
+
+// particles.fill[i]: `count` bodies cycling through `shapes`, placed by random sequential
+// addition of their bounding spheres in [min, max] (default: the domain), random orientations,
+// random velocities of standard deviation `speed` per component.
+void read_fill(const json& value, const std::string& path, const DomainConfig& d,
+               ParticlesConfig& p) {
+  JsonObject o(value, path, {"count", "shapes", "material", "min", "max", "seed", "speed"});
+  const long long count = o.integer("count", 1, 10000000);
+  const json& names = array_at(o.raw("shapes"), o.key_path("shapes"));
+  std::vector<int> shapes;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string key = item(o.key_path("shapes"), k);
+    if (!names[k].is_string()) throw InputError(key, show(names[k]), "a shape name");
+    shapes.push_back(lookup(shape_names(p), names[k].get<std::string>(), key, "particles.shapes"));
+  }
+  const int material = material_of(o, p);
+  Vec3 lo = o.vec3_or("min", d.min, Range::any("m"));
+  Vec3 hi = o.vec3_or("max", d.max, Range::any("m"));
+  for (int a = 0; a < 3; ++a)
+    if (!(lo[a] >= d.min[a] && hi[a] <= d.max[a] && hi[a] > lo[a]))
+      throw InputError(o.key_path("max"), show_vec(hi),
+                       "a region min < max inside the domain " + show_vec(d.min) + " to " +
+                           show_vec(d.max) + " m (min = " + show_vec(lo) + ")");
+  const auto seed = static_cast<std::uint64_t>(o.integer_or("seed", 1, 0, 9007199254740991LL));
+  const double speed = o.number_or("speed", 0.0, Range::non_negative("m/s"));
+  std::vector<double> radii;
+  for (long long k = 0; k < count; ++k)
+    radii.push_back(p.shapes[shapes[k % shapes.size()]].contact.bounding_radius);
+  std::vector<dem::Sphere> occupied;
+  for (const BodyConfig& b : p.bodies)
+    occupied.push_back({b.position, p.shapes[b.shape].contact.bounding_radius});
+  const std::vector<Vec3> centres = dem::random_sequential_fill(lo, hi, radii, seed, occupied);
+  if (static_cast<long long>(centres.size()) < count)
+    throw InputError(o.key_path("count"), std::to_string(count),
+                     "a count that fits: only " + std::to_string(centres.size()) +
+                         " bodies found room in the region " + show_vec(lo) + " to " +
+                         show_vec(hi) +
+                         " m (random sequential addition of bounding spheres, largest first); "
+                         "enlarge " +
+                         o.key_path("min") + "/max or the domain, or lower the count");
+  std::mt19937_64 rng(seed ^ 0x5DEECE66DULL);
+  std::normal_distribution<double> g;
+  for (long long k = 0; k < count; ++k) {
+    BodyConfig b;
+    b.shape = shapes[k % shapes.size()];
+    b.material = material;
+    b.position = centres[k];
+    b.orientation = dem::random_orientation(rng);
+    b.velocity = speed * Vec3(g(rng), g(rng), g(rng));
+    p.bodies.push_back(b);
+  }
+}
+
+dem::PlaneWall read_wall(const json& value, const std::string& path, const ParticlesConfig& p) {
+  JsonObject o(value, path, {"point", "normal", "velocity", "material"});
+  dem::PlaneWall w;
+  w.point = o.vec3("point", Range::any("m"));
+  w.normal = o.vec3("normal", Range::any(""));
+  w.velocity = o.vec3_or("velocity", Vec3::Zero(), Range::any("m/s"));
+  w.material = material_of(o, p);
+  dem::validate_wall(w, path);
+  return w;
+}
+
+// Every non-periodic domain face is a wall for the particles (normal into the domain).
+void add_domain_walls(const DomainConfig& d, ParticlesConfig& p) {
+  for (int f = 0; f < 6; ++f) {
+    if (d.faces[f] == FaceBoundary::kPeriodic) continue;
+    dem::PlaneWall w;
+    const int a = f / 2;
+    w.point = f % 2 == 0 ? d.min : d.max;
+    w.normal = (f % 2 == 0 ? 1.0 : -1.0) * Vec3::Unit(a);
+    p.walls.push_back(w);
+  }
+}
+
+dem::PrescribedAcceleration read_oscillation(const json& value, const std::string& path) {
+  JsonObject o(value, path, {"amplitude", "period", "direction", "phase"});
+  dem::PrescribedAcceleration a;
+  a.amplitude = o.number("amplitude", Range::any("m/s^2"));
+  a.period = o.number("period", Range::positive("s"));
+  a.direction = o.vec3("direction", Range::any(""));
+  if (!(a.direction.norm() > 0))
+    throw InputError(o.key_path("direction"), show_vec(a.direction), "a non-zero vector");
+  a.direction.normalize();
+  a.phase = o.number_or("phase", 0.0, Range::any("rad"));
+  return a;
+}
+
+}  // namespace
+
+ParticlesConfig read_particles(const json& value, const DomainConfig& d, double fluid_density,
+                               const fs::path& base_dir) {
+  JsonObject o(value, "particles",
+               {"shapes", "materials", "dilation_fraction", "gravity", "oscillation", "walls",
+                "bodies", "fill"});
+  ParticlesConfig p;
+  p.enabled = true;
+  Range dilation = Range::between(0, 0.9, "");
+  dilation.min_inclusive = false;
+  p.dilation_fraction = o.number_or("dilation_fraction", 0.2, dilation);
+  const json& shapes = array_at(o.raw("shapes"), "particles.shapes");
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    p.shapes.push_back(
+        read_shape(shapes[i], item("particles.shapes", i), p.dilation_fraction, base_dir));
+    for (std::size_t j = 0; j < i; ++j)
+      if (p.shapes[j].name == p.shapes[i].name)
+        throw InputError(item("particles.shapes", i) + ".name", "\"" + p.shapes[i].name + "\"",
+                         "a name not used by another shape");
+  }
+  if (o.has("materials")) {
+    const json& materials = array_at(o.raw("materials"), "particles.materials");
+    for (std::size_t i = 0; i < materials.size(); ++i) {
+      std::string name;
+      p.materials.push_back(read_material(materials[i], item("particles.materials", i), name));
+      p.material_names.push_back(name);
+    }
+  } else {
+    p.materials.push_back(dem::Material{});
+    p.material_names.push_back("default");
+  }
+  p.forces.gravity = o.vec3_or("gravity", Vec3(0, 0, -9.81), Range::any("m/s^2"));
+  p.forces.fluid_density = fluid_density;
+  if (o.has("oscillation"))
+    p.forces.oscillation = read_oscillation(o.raw("oscillation"), "particles.oscillation");
+  if (o.has("walls")) {
+    const json& walls = array_at(o.raw("walls"), "particles.walls");
+    for (std::size_t i = 0; i < walls.size(); ++i)
+      p.walls.push_back(read_wall(walls[i], item("particles.walls", i), p));
+  }
+  add_domain_walls(d, p);
+  if (!o.has("bodies") && !o.has("fill"))
+    throw InputError("particles.bodies", "missing",
+                     "particles.bodies (explicit) and/or particles.fill (random placement)");
+  if (o.has("bodies")) {
+    const json& bodies = array_at(o.raw("bodies"), "particles.bodies");
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      p.bodies.push_back(read_body(bodies[i], item("particles.bodies", i), p, d));
+  }
+  if (o.has("fill")) {
+    const json& fills = array_at(o.raw("fill"), "particles.fill");
+    for (std::size_t i = 0; i < fills.size(); ++i)
+      read_fill(fills[i], item("particles.fill", i), d, p);
+  }
+  return p;
+}
+
+void finish_dem(const json& numerics, Scene& scene) {
+  ParticlesConfig& p = scene.particles;
+  if (!p.enabled) {
+    for (const char* key : {"dem_dt", "dem_safety"})
+      if (numerics.is_object() && numerics.contains(key))
+        throw InputError(std::string("numerics.") + key, show(numerics.at(key)),
+                         "no such key without a particles section (it sets the DEM)");
+    return;
+  }
+  const double dt = scene.numerics.dt;
+  Range safety = Range::between(0, 1, "");
+  safety.min_inclusive = false;
+  const json empty = json::object();
+  const json& n = numerics.is_object() ? numerics : empty;
+  p.safety =
+      n.contains("dem_safety") ? number_at(n.at("dem_safety"), "numerics.dem_safety", safety) : 0.2;
+  const auto system = make_dem_system(scene);
+  p.critical_dt = system->critical_time_step();
+  const double allowed = p.safety * p.critical_dt;
+  if (n.contains("dem_dt")) {
+    p.dem_dt = number_at(n.at("dem_dt"), "numerics.dem_dt", Range::positive("s"));
+    if (p.dem_dt > allowed * (1 + 1e-12))
+      throw InputError("numerics.dem_dt", format_number(p.dem_dt),
+                       "(0, " + format_number(allowed) + "] s = numerics.dem_safety " +
+                           format_number(p.safety) + " x the critical step " +
+                           format_number(p.critical_dt) +
+                           " s of these particles (stiffest material, lightest body); lower "
+                           "numerics.dem_dt or the normal_stiffness");
+    if (p.dem_dt > dt * (1 + 1e-12))
+      throw InputError("numerics.dem_dt", format_number(p.dem_dt),
+                       "at most numerics.dt = " + format_number(dt) + " s (DEM sub-steps)");
+    p.sub_steps = dem::dem_sub_steps(dt, p.dem_dt);
+  } else {
+    p.sub_steps = static_cast<long long>(std::ceil(dt / allowed * (1 - 1e-12)));
+    p.dem_dt = dt / static_cast<double>(p.sub_steps);
+  }
+  // The DEM's own consistency checks (periodic lengths against the particle size, materials).
+  system->config().dt = p.dem_dt;
+  system->config().validate(system->bodies(), system->shapes());
+  if (p.sub_steps > 1000000)
+    throw InputError("numerics.dt", format_number(dt),
+                     "at most 1e6 DEM sub-steps per step (now " + std::to_string(p.sub_steps) +
+                         " of " + format_number(p.dem_dt) + " s)");
+}
+
+}  // namespace rwmi::scene
