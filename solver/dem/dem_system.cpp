@@ -229,7 +229,12 @@ DemSystem::PairOutput DemSystem::solve_pair(const CandidatePair& p, PairHistory&
   h.b_body = rotation_[j].transpose() * (c.b - xj);
   h.lambda = c.lambda;
   h.mu = c.mu;
-  h.clearance = -c.overlap;
+  // The clearance budget must start from the global gap: a warm solution of a non-convex pair
+  // can be a local closest pair whose gap overestimates the true one (then the pair would be
+  // skipped while the cores interpenetrate elsewhere). Its gap is global for convex pairs, for
+  // cold solves (global search) and on global-check steps; otherwise solve again next step.
+  const bool global_gap = (c0.convex_core && c1.convex_core) || !guess.valid || guess.global_check;
+  h.clearance = global_gap ? -c.overlap : 0.0;
   if (c.overlap <= 0.0) {
     h.spring.setZero();
     return out;
