@@ -121,7 +121,7 @@ TEST(DemPourQuick, SettlesToRest) {
 // random close packing: 0.55-0.64 for spheres (Onoda & Liniger 1990, Scott & Kilgour 1969), up
 // to ~0.70 for mildly aspherical grains (Donev et al. 2004); the sampled column of a bed only
 // ~5 diameters deep (loose top layer, wall-ordered first layer) reads up to a few percent lower.
-// Measured: 0.613. Sampling error of the estimate: sqrt(phi(1-phi)/40000) = 0.0024.
+// Measured: 0.609. Sampling error of the estimate: sqrt(phi(1-phi)/40000) = 0.0024.
 TEST(DemPourFull, FiveHundredParticlesSettle) {
   const Pour p = run_pour({}, "full");
   expect_at_rest(p);
