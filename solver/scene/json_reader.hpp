@@ -18,6 +18,8 @@ using nlohmann::json;
 
 // The value as it appears in the file, for messages ("-1", "\"abc\"", "[0,1]").
 std::string show(const json& value);
+// A 3-vector for messages: "[0.1, 0, 2]".
+std::string show_vec(const Vec3& v);
 
 // A numeric constraint with its description, e.g. Range::positive("m") -> "> 0 [m]".
 struct Range {

@@ -22,11 +22,6 @@ namespace {
 
 const char* const kFaceKeys[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
-std::string show_vec(const Vec3& v) {
-  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
-         "]";
-}
-
 const json& array_at(const json& value, const std::string& path) {
   if (!value.is_array() || value.empty()) throw InputError(path, show(value), "a non-empty array");
   return value;

@@ -34,11 +34,6 @@ FaceBoundary boundary_kind(const std::string& name) {
                                 : FaceBoundary::kOpen;
 }
 
-std::string show_vec(const Vec3& v) {
-  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
-         "]";
-}
-
 std::string domain_text(const DomainConfig& d) {
   return "the domain is " + show_vec(d.min) + " to " + show_vec(d.max) + " m";
 }
