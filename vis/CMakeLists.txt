@@ -15,9 +15,10 @@ target_link_options(rwmi_osmesa INTERFACE
   "LINKER:--export-dynamic-symbol=glXQueryVersion"
   "LINKER:--export-dynamic-symbol=glXGetClientString")
 
-set(RWMI_VIS_SOURCES offscreen.cpp)
-foreach(src render_settings.cpp snapshot.cpp colormap.cpp chart.cpp movie.cpp panel.cpp
-    metaball_mesh.cpp image_compare.cpp)
+set(RWMI_VIS_SOURCES offscreen.cpp snapshot_pipeline.cpp)
+foreach(src snapshot.cpp colormap.cpp chart.cpp movie.cpp panel.cpp
+    metaball_mesh.cpp image_compare.cpp
+    snapshot_observer.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
     list(APPEND RWMI_VIS_SOURCES ${src})
   endif()
@@ -25,7 +26,7 @@ endforeach()
 
 # OSMesa comes first so that libOSMesa precedes libGL in the executables' search order.
 rwmi_add_module(vis SOURCES ${RWMI_VIS_SOURCES}
-  DEPS rwmi_osmesa rwmi::common nlohmann_json::nlohmann_json
+  DEPS rwmi_osmesa rwmi::common rwmi::scene nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonTransforms
   VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersGeometry VTK::FiltersSources
   VTK::ImagingCore VTK::IOImage VTK::IOXML VTK::IOOggTheora

@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "vis/render_settings.hpp"
+#include "solver/scene/render_settings.hpp"
 
 class vtkLookupTable;
 

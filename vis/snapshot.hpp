@@ -24,8 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/pose.hpp"
 #include "solver/common/vec.hpp"
-#include "vis/render_settings.hpp"
+#include "solver/scene/render_settings.hpp"
 
 class vtkImageData;
 class vtkPolyData;
@@ -64,12 +65,6 @@ struct PointsView {
   std::size_t count = 0;
 };
 
-// Rigid-body pose: world = orientation * body + position.
-struct Pose {
-  Vec3 position = Vec3::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-};
-
 // What one snapshot draws; every part is optional.
 struct Frame {
   long step = 0;
@@ -77,7 +72,7 @@ struct Frame {
   FieldView concentration;
   std::array<FieldView, 3> velocity;  // components, for the velocity-magnitude slice
   PointsView solute;
-  std::vector<Pose> body_poses;  // one per add_body() call, in that order
+  std::vector<Pose> body_poses;  // one per add_body() call, in that order (world = pose(body))
 };
 
 class SnapshotRenderer {

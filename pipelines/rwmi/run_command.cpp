@@ -9,7 +9,8 @@
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/scene_input.hpp"
 #include "solver/common/log.hpp"
-#include "solver/scene/simulation.hpp"
+#include "solver/scene/run.hpp"
+#include "vis/snapshot_observer.hpp"
 
 namespace rwmi {
 
@@ -39,9 +40,14 @@ int run(const RunArguments& args) {
   if (!args.out.empty()) options.out_dir = args.out;
   if (args.threads >= 0) options.threads = args.threads;
   if (args.quiet) options.log = nullptr;
-  prepare_output_dir(options.out_dir ? *options.out_dir : scene.output.dir);
+  const std::filesystem::path dir = scene::run_output_dir(scene, options);
+  prepare_output_dir(dir);
   if (!args.quiet) std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
-  scene::run_scene(scene, options);
+  // The solver renders nothing itself: snapshots and the movie are observers of the run.
+  const auto observers = vis::make_scene_observers(scene, dir);
+  std::vector<scene::Observer*> views;
+  for (const auto& o : observers) views.push_back(o.get());
+  scene::run_scene(scene, options, views);
   return kExitOk;
 }
 

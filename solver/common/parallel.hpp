@@ -11,8 +11,23 @@ namespace rwmi {
 
 using index_t = std::int64_t;
 
-void set_thread_count(int threads);  // 0 = OpenMP default
+// Threads of the parallel loops from now on; 0 restores the OpenMP default (OMP_NUM_THREADS,
+// else all cores), as it was when the program started.
+void set_thread_count(int threads);
 int thread_count();
+
+// Sets the thread count for its lifetime and restores the previous one when it ends (a run
+// leaves the process-wide setting as it found it).
+class ScopedThreadCount {
+ public:
+  explicit ScopedThreadCount(int threads);
+  ~ScopedThreadCount();
+  ScopedThreadCount(const ScopedThreadCount&) = delete;
+  ScopedThreadCount& operator=(const ScopedThreadCount&) = delete;
+
+ private:
+  int previous_;
+};
 
 // Calls body(begin, end) on contiguous chunks of [0, n): one chunk per thread, each a
 // multiple of `align` long (except the last) so that inner loops vectorise.

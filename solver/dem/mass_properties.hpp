@@ -13,7 +13,7 @@
 // to a non-star-shaped surface give an integrable kink and ~1e-5 relative error.
 #include "solver/common/vec.hpp"
 #include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/common/pose.hpp"
 
 namespace rwmi {
 

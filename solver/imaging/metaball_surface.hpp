@@ -9,7 +9,7 @@
 #include <string>
 
 #include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/common/pose.hpp"
 
 class vtkPolyData;
 

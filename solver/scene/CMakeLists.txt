@@ -1,5 +1,9 @@
+# Scene files, the module plan and the staged time loop. Links no renderer: vis/ observes a run
+# through solver/scene/observer.hpp (tests/unit/scene checks the target graph).
 rwmi_add_module(scene
   SOURCES json_reader.cpp module_plan.cpp output_schedule.cpp scene.cpp scene_output.cpp
           scene_parser.cpp simulation.cpp particles_parser.cpp particle_system.cpp body_output.cpp
-  DEPS rwmi::common rwmi::io rwmi::rwm rwmi::lbm rwmi::dem rwmi::imaging rwmi::coupling rwmi::vis
+          render_settings.cpp stage_table.cpp run_summary.cpp observer.cpp run.cpp
+          fluid_parser.cpp solute_parser.cpp
+  DEPS rwmi::common rwmi::io rwmi::rwm rwmi::lbm rwmi::dem rwmi::imaging rwmi::coupling
        nlohmann_json::nlohmann_json)

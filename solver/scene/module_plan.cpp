@@ -99,99 +99,135 @@ std::string format_bytes(double bytes) {
   return buffer;
 }
 
-std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
-  const auto& d = scene.domain;
-  const auto& n = scene.numerics;
-  const auto& s = scene.solute;
-  std::string text;
-  auto line = [&](const std::string& l) { text += l + "\n"; };
+namespace {
+
+// The lines of describe_plan, one function per section.
+using Lines = std::vector<std::string>;
+
+Units plan_units(const Scene& scene, const ModulePlan& plan) {
   Units units;
-  units.dx = d.dx;
-  units.dt = n.dt;
+  units.dx = scene.domain.dx;
+  units.dt = scene.numerics.dt;
   if (plan.lbm) units.rho = scene.fluid.lbm.units.rho;
-  line(units.describe());
-  line("lattice: " + std::to_string(d.cells[0]) + " x " + std::to_string(d.cells[1]) + " x " +
-       std::to_string(d.cells[2]) + " = " + std::to_string(d.node_count()) + " nodes, domain [" +
-       format_number(d.min.x()) + ", " + format_number(d.max.x()) + "] x [" +
-       format_number(d.min.y()) + ", " + format_number(d.max.y()) + "] x [" +
-       format_number(d.min.z()) + ", " + format_number(d.max.z()) + "] m");
+  return units;
+}
+
+void describe_lattice(const DomainConfig& d, Lines& out) {
+  out.push_back("lattice: " + std::to_string(d.cells[0]) + " x " + std::to_string(d.cells[1]) +
+                " x " + std::to_string(d.cells[2]) + " = " + std::to_string(d.node_count()) +
+                " nodes, domain [" + format_number(d.min.x()) + ", " + format_number(d.max.x()) +
+                "] x [" + format_number(d.min.y()) + ", " + format_number(d.max.y()) + "] x [" +
+                format_number(d.min.z()) + ", " + format_number(d.max.z()) + "] m");
   std::string faces = "boundaries:";
   for (int f = 0; f < 6; ++f)
     faces += std::string(" ") + face_name(f) + " " + boundary_name(d.faces[f]);
-  line(faces);
-  if (plan.lbm) {
-    const lbm::LbmConfig& c = scene.fluid.lbm;
-    std::string faces_lbm = "fluid: lbm (D3Q19), collision " + lbm::to_string(c.collision) +
-                            ", precision " + lbm::to_string(c.precision) + ", faces:";
-    for (int f = 0; f < 6; ++f)
-      faces_lbm += std::string(" ") + lbm::kFaceNames[f] + " " + lbm::to_string(c.faces[f].kind);
-    line(faces_lbm);
-    std::string described = c.describe();
-    if (!described.empty() && described.back() == '\n') described.pop_back();
-    line(described);
-    for (const std::string& w : c.warnings()) line("warning: " + w);
-  } else {
-    line("fluid: " + std::string(flow_model_name(scene.fluid.model)) +
-         " (prescribed), max |u| = " + format_number(scene.fluid.max_speed(d)) +
-         " m/s = " + brief(units.velocity_to_lattice(scene.fluid.max_speed(d))) + " dx/dt");
+  out.push_back(faces);
+}
+
+void describe_fluid(const Scene& scene, const ModulePlan& plan, const Units& units, Lines& out) {
+  if (!plan.lbm) {
+    const double u = scene.fluid.max_speed(scene.domain);
+    out.push_back("fluid: " + std::string(flow_model_name(scene.fluid.model)) +
+                  " (prescribed), max |u| = " + format_number(u) +
+                  " m/s = " + brief(units.velocity_to_lattice(u)) + " dx/dt");
+    return;
   }
-  line("modules: lbm " + yes_no(plan.lbm) + "  dem " + yes_no(plan.dem) + "  fluid-particle " +
-       yes_no(plan.fluid_particle_coupling) + "  solute-particle " +
-       yes_no(plan.solute_particle_coupling) + "  rwm " + yes_no(plan.rwm) +
-       "  concentration binning " + (plan.bin_concentration ? "on output steps" : "off"));
-  if (plan.dem) {
-    const ParticlesConfig& p = scene.particles;
-    std::string shapes;
-    for (const ParticleShapeConfig& s : p.shapes)
-      shapes += (shapes.empty() ? "" : ", ") + s.name + " (R_eq " + brief(s.equivalent_radius) +
-                " m, " + std::to_string(s.contact.size()) + " core points, bounding radius " +
-                brief(s.contact.bounding_radius) + " m)";
-    line("particles: " + std::to_string(p.bodies.size()) + " bodies, shapes " + shapes +
-         ", R_s = " + brief(p.dilation_fraction) + " R_eq, " + std::to_string(p.walls.size()) +
-         " walls, gravity " + brief(p.forces.gravity.norm()) + " m/s^2");
-    line("        DEM dt = " + brief(p.dem_dt) + " s = " + brief(p.dem_dt / p.critical_dt) +
-         " x the critical step " + brief(p.critical_dt) + " s (allowed " + brief(p.safety) + "), " +
-         std::to_string(p.sub_steps) + " sub-steps per step");
-  }
-  if (plan.rwm) {
-    line("solute: " + std::to_string(s.particle_count()) + " particles in " +
-         std::to_string(s.sources.size()) + " source(s), D = " + format_number(s.diffusion) +
-         " m^2/s = " + brief(units.diffusivity_to_lattice(s.diffusion)) +
-         " dx^2/dt, step length sqrt(2 D dt) = " + brief(std::sqrt(2 * s.diffusion * n.dt)) +
-         " m = " + brief(std::sqrt(2 * s.diffusion * n.dt) / d.dx) + " dx");
-    line("        mass per particle " + format_number(s.mass_per_particle) + " kg, total " +
-         format_number(s.total_mass) + " kg, seed " + std::to_string(s.seed) + ", binning " +
-         binning_name(s.binning));
-  }
-  line("time: dt = " + format_number(n.dt) + " s, " + std::to_string(n.steps) +
-       " steps, end time " + format_number(n.end_time) + " s");
+  const lbm::LbmConfig& c = scene.fluid.lbm;
+  std::string faces = "fluid: lbm (D3Q19), collision " + lbm::to_string(c.collision) +
+                      ", precision " + lbm::to_string(c.precision) + ", faces:";
+  for (int f = 0; f < 6; ++f)
+    faces += std::string(" ") + lbm::kFaceNames[f] + " " + lbm::to_string(c.faces[f].kind);
+  out.push_back(faces);
+  std::string described = c.describe();
+  if (!described.empty() && described.back() == '\n') described.pop_back();
+  out.push_back(described);
+  for (const std::string& w : c.warnings()) out.push_back("warning: " + w);
+}
+
+void describe_modules(const ModulePlan& plan, Lines& out) {
+  out.push_back("modules: lbm " + yes_no(plan.lbm) + "  dem " + yes_no(plan.dem) +
+                "  fluid-particle " + yes_no(plan.fluid_particle_coupling) + "  solute-particle " +
+                yes_no(plan.solute_particle_coupling) + "  rwm " + yes_no(plan.rwm) +
+                "  concentration binning " + (plan.bin_concentration ? "on output steps" : "off"));
+}
+
+void describe_bodies(const ParticlesConfig& p, Lines& out) {
+  std::string shapes;
+  for (const ParticleShapeConfig& s : p.shapes)
+    shapes += (shapes.empty() ? "" : ", ") + s.name + " (R_eq " + brief(s.equivalent_radius) +
+              " m, " + std::to_string(s.contact.size()) + " core points, bounding radius " +
+              brief(s.contact.bounding_radius) + " m)";
+  out.push_back("particles: " + std::to_string(p.bodies.size()) + " bodies, shapes " + shapes +
+                ", R_s = " + brief(p.dilation_fraction) + " R_eq, " +
+                std::to_string(p.walls.size()) + " walls, gravity " +
+                brief(p.forces.gravity.norm()) + " m/s^2");
+  out.push_back("        DEM dt = " + brief(p.dem_dt) + " s = " + brief(p.dem_dt / p.critical_dt) +
+                " x the critical step " + brief(p.critical_dt) + " s (allowed " + brief(p.safety) +
+                "), " + std::to_string(p.sub_steps) + " sub-steps per step");
+}
+
+void describe_solute(const Scene& scene, const Units& units, Lines& out) {
+  const SoluteConfig& s = scene.solute;
+  const double step_length = std::sqrt(2 * s.diffusion * scene.numerics.dt);
+  out.push_back("solute: " + std::to_string(s.particle_count()) + " particles in " +
+                std::to_string(s.sources.size()) + " source(s), D = " + format_number(s.diffusion) +
+                " m^2/s = " + brief(units.diffusivity_to_lattice(s.diffusion)) +
+                " dx^2/dt, step length sqrt(2 D dt) = " + brief(step_length) +
+                " m = " + brief(step_length / scene.domain.dx) + " dx");
+  out.push_back("        mass per particle " + format_number(s.mass_per_particle) + " kg, total " +
+                format_number(s.total_mass) + " kg, seed " + std::to_string(s.seed) + ", binning " +
+                binning_name(s.binning));
+}
+
+std::string solute_cloud_text(const OutputConfig& o) {
+  if (!o.particles_enabled) return "off";
+  if (o.particles_subsample > 0) return "subsample of " + std::to_string(o.particles_subsample);
+  return "all";
+}
+
+void describe_output(const Scene& scene, const ModulePlan& plan, Lines& out) {
+  const OutputConfig& o = scene.output;
   std::string fields;
-  if (scene.output.write_concentration) fields += " concentration";
-  if (scene.output.write_velocity) fields += " velocity";
-  if (scene.output.write_density) fields += " density";
-  line("output: " + scene.output.dir.string() + "/  fields:" + (fields.empty() ? " none" : fields) +
-       "  particles: " +
-       (scene.output.particles_enabled
-            ? (scene.output.particles_subsample > 0
-                   ? "subsample of " + std::to_string(scene.output.particles_subsample)
-                   : std::string("all"))
-            : std::string("off")));
-  if (plan.dem && scene.output.bodies_enabled)
-    line("        particles: centres" +
-         std::string(scene.output.body_surfaces
-                         ? " and surfaces (" + std::to_string(scene.output.surface_cells) +
-                               " cells across each shape)"
-                         : "") +
-         " as .vtp series");
-  line("        " + plan.schedule.describe());
-  if (scene.output.render) {
-    const auto& r = scene.output.render_settings;
-    line("        snapshots every " + std::to_string(r.every) + " steps, " +
-         std::to_string(r.width) + " x " + std::to_string(r.height) + " px" +
-         (r.movie ? ", movie at the end" : ""));
+  if (o.write_concentration) fields += " concentration";
+  if (o.write_velocity) fields += " velocity";
+  if (o.write_density) fields += " density";
+  out.push_back("output: " + o.dir.string() + "/  fields:" + (fields.empty() ? " none" : fields) +
+                "  particles: " + solute_cloud_text(o));
+  if (plan.dem && o.bodies_enabled)
+    out.push_back("        particles: centres" +
+                  std::string(o.body_surfaces
+                                  ? " and surfaces (" + std::to_string(o.surface_cells) +
+                                        " cells across each shape)"
+                                  : "") +
+                  " as .vtp series");
+  out.push_back("        " + plan.schedule.describe());
+  if (o.render) {
+    const auto& r = o.render_settings;
+    out.push_back("        snapshots every " + std::to_string(r.every) + " steps, " +
+                  std::to_string(r.width) + " x " + std::to_string(r.height) + " px" +
+                  (r.movie ? ", movie at the end" : ""));
   }
-  line("memory estimate: " + format_bytes(plan.memory_bytes));
-  for (const auto& [what, bytes] : plan.memory) line("  " + what + ": " + format_bytes(bytes));
+}
+
+}  // namespace
+
+std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
+  const Units units = plan_units(scene, plan);
+  const NumericsConfig& n = scene.numerics;
+  Lines lines{units.describe()};
+  describe_lattice(scene.domain, lines);
+  describe_fluid(scene, plan, units, lines);
+  describe_modules(plan, lines);
+  if (plan.dem) describe_bodies(scene.particles, lines);
+  if (plan.rwm) describe_solute(scene, units, lines);
+  lines.push_back("time: dt = " + format_number(n.dt) + " s, " + std::to_string(n.steps) +
+                  " steps, end time " + format_number(n.end_time) + " s");
+  describe_output(scene, plan, lines);
+  lines.push_back("memory estimate: " + format_bytes(plan.memory_bytes));
+  for (const auto& [what, bytes] : plan.memory)
+    lines.push_back("  " + what + ": " + format_bytes(bytes));
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
   return text;
 }
 

@@ -20,7 +20,7 @@
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_domain.hpp"
-#include "vis/render_settings.hpp"
+#include "solver/scene/render_settings.hpp"
 
 namespace rwmi::scene {
 
@@ -133,7 +133,7 @@ struct OutputConfig {
   int surface_cells = 16;  // surface mesh: samples across the longest side of each shape
   // output.render: in-situ snapshots (off unless the section is present).
   bool render = false;
-  vis::RenderSettings render_settings;
+  RenderSettings render_settings;
 };
 
 struct NumericsConfig {

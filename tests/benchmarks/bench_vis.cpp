@@ -21,7 +21,7 @@ void snapshot_frame(benchmark::State& state, int n, bool write_png, int threads)
   set_thread_count(threads);
   const double box = 0.1;
   const vis::GridGeometry grid{{n, n, n}, Vec3::Zero(), box / n};
-  vis::RenderSettings settings;
+  RenderSettings settings;
   settings.solute_points = 20000;
   const std::string out = (std::filesystem::temp_directory_path() / "rwmi_bench_vis").string();
   vis::SnapshotRenderer renderer(settings, grid, out);

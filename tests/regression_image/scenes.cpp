@@ -23,15 +23,15 @@ double point_source(const Vec3& x, const Vec3& x0, double mass, double diffusion
 
 vtkSmartPointer<vtkImageData> gaussian_isosurface_scene(bool altered) {
   vis::GridGeometry grid{{40, 40, 40}, Vec3::Zero(), 0.1 / 40};
-  vis::RenderSettings s;
+  RenderSettings s;
   s.width = 480;
   s.height = 360;
   s.isosurface.levels =
       altered ? std::vector<double>{0.15, 0.45, 0.8} : std::vector<double>{0.1, 0.3, 0.6};
-  s.slice.field = vis::SliceField::kConcentration;
+  s.slice.field = SliceField::kConcentration;
   s.slice.axis = 1;
   s.slice.position = 0.75;
-  s.camera.preset = vis::CameraPreset::kIso;
+  s.camera.preset = CameraPreset::kIso;
   vis::SnapshotRenderer renderer(s, grid, "unused");
   // Off-centre source so that the picture is not symmetric.
   const Vec3 x0(0.045, 0.05, 0.055);
@@ -51,13 +51,13 @@ vtkSmartPointer<vtkImageData> gaussian_isosurface_scene(bool altered) {
 
 vtkSmartPointer<vtkImageData> metaball_particle_scene(bool altered) {
   vis::GridGeometry grid{{20, 20, 30}, Vec3::Zero(), 0.002};
-  vis::RenderSettings s;
+  RenderSettings s;
   s.width = 400;
   s.height = 400;
   s.background = {1.0, 1.0, 1.0};
   s.particle_color = {0.8, 0.35, 0.3};
   s.point_size = 3.0;
-  s.camera.preset = vis::CameraPreset::kFront;
+  s.camera.preset = CameraPreset::kFront;
   s.camera.zoom = 1.2;
   vis::SnapshotRenderer renderer(s, grid, "unused");
   // Three control points along x, weights in m^2 (f = sum k / r^2 = 1 on the surface).

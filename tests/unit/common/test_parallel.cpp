@@ -27,5 +27,26 @@ TEST(Parallel, ParallelSumMatchesSerial) {
   EXPECT_EQ(sum, n * (n - 1) / 2);
 }
 
+// Regression: set_thread_count(0) was documented as "OpenMP default" but did nothing, so a
+// benchmark or run that asked for 1 thread left the whole process on 1 thread.
+TEST(Parallel, ZeroRestoresTheStartupDefault) {
+  set_thread_count(0);
+  const int startup = thread_count();
+  set_thread_count(startup == 1 ? 3 : 1);
+  ASSERT_NE(thread_count(), startup);
+  set_thread_count(0);
+  EXPECT_EQ(thread_count(), startup);
+}
+
+TEST(Parallel, ScopedThreadCountRestoresThePreviousCount) {
+  set_thread_count(3);
+  {
+    ScopedThreadCount scoped(1);
+    EXPECT_EQ(thread_count(), 1);
+  }
+  EXPECT_EQ(thread_count(), 3);
+  set_thread_count(0);
+}
+
 }  // namespace
 }  // namespace rwmi

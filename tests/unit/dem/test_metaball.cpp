@@ -7,7 +7,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/common/pose.hpp"
 
 namespace rwmi {
 namespace {

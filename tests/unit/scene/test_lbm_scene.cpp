@@ -43,7 +43,7 @@ TEST(LbmScene, PoiseuilleProfileAndSoluteDrift) {
   EXPECT_EQ(scene.fluid.lbm.faces[4].kind, lbm::BoundaryKind::kNoSlip);  // from "reflecting"
   EXPECT_EQ(scene.fluid.lbm.faces[0].kind, lbm::BoundaryKind::kPeriodic);
   Simulation sim(scene);
-  const auto& p = sim.particles();
+  const auto& p = sim.solutes();
   // Expected mean solute displacement: the time integral of the fluid's mean velocity (node
   // average, recorded each step after the lbm step, as the walk sees it). The measured one is
   // unwrapped step by step across the periodic x faces (a step moves < 1e-4 m << L = 4 mm).

@@ -164,7 +164,7 @@ TEST(ParticleScene, FreeFallFollowsTheParabola) {
   const double expected = 0.07 - 0.5 * 9.81 * t * t;
   EXPECT_NEAR(sim.dem()->bodies().position[0].z(), expected, 1e-12);
   EXPECT_NEAR(sim.dem()->bodies().velocity[0].z(), -9.81 * t, 1e-12);
-  EXPECT_EQ(sim.dem_totals().dem_steps, 40 * s.particles.sub_steps);
+  EXPECT_EQ(sim.body_totals().dem_steps, 40 * s.particles.sub_steps);
 }
 
 // The tightened bounding radius must still contain every core surface point: checked on 20000

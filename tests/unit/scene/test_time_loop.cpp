@@ -13,9 +13,11 @@
 #include <numeric>
 
 #include "solver/common/error.hpp"
+#include "solver/common/parallel.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/output_schedule.hpp"
 #include "solver/scene/scene_parser.hpp"
+#include "solver/scene/run.hpp"
 #include "solver/scene/simulation.hpp"
 
 using namespace rwmi;
@@ -110,11 +112,11 @@ TEST(Simulation, ConservesMassAndMovesTheMeanWithTheFlow) {
   Simulation sim(scene);
   for (int k = 0; k < 25; ++k) sim.advance();
   sim.check_state();
-  const auto& p = sim.particles();
+  const auto& p = sim.solutes();
   const double mean_x = std::accumulate(p.x.begin(), p.x.end(), 0.0) / p.size();
   EXPECT_NEAR(mean_x, 0.015, 0.36e-3);
   // Eq. 16: the binned concentration integrates to the total mass exactly (up to rounding).
-  const auto& c = sim.bin_concentration();
+  const auto& c = sim.concentration();
   const double mass = std::accumulate(c.begin(), c.end(), 0.0) * 1e-9;
   EXPECT_NEAR(mass, 2e-6, 1e-18);
   EXPECT_EQ(sim.ledger().present, 2000u);
@@ -143,7 +145,7 @@ TEST(RunScene, WritesTheScheduledSeries) {
   const RunSummary summary = run_scene(small_scene(), options);
   EXPECT_EQ(summary.steps, 25);
   EXPECT_EQ(summary.outputs, 4);
-  EXPECT_DOUBLE_EQ(summary.particle_steps, 25 * 2000.0);
+  EXPECT_DOUBLE_EQ(summary.solute_steps, 25 * 2000.0);
   for (const char* name :
        {"fields.pvd", "solute.pvd", "scene.json", "summary.json", "fields_000000.vti",
         "fields_000010.vti", "fields_000020.vti", "fields_000025.vti", "solute_000025.vtp"})
@@ -164,4 +166,84 @@ TEST(RunScene, WritesTheScheduledSeries) {
   vtkDataArray* u = image->GetPointData()->GetVectors();
   ASSERT_NE(u, nullptr);
   EXPECT_EQ(u->GetComponent(17, 0), 1.0);
+}
+
+namespace {
+
+// Records what the time loop shows an observer: the steps, and the solute mass the wrapped
+// concentration holds (Eq. 16: sum C dx^3 = N m_s, exactly, on every observed step).
+class RecordingObserver final : public Observer {
+ public:
+  explicit RecordingObserver(long long every) : every_(every) {}
+  const char* stage_name() const override { return "recorder"; }
+  void start(const StepView& view) override { started_at_ = view.step(); }
+  bool due(long long step) const override { return step % every_ == 0; }
+  void observe(const StepView& view) override {
+    steps.push_back(view.step());
+    const double dv = std::pow(view.grid().dx, 3);
+    const auto& c = view.concentration();
+    masses.push_back(std::accumulate(c.begin(), c.end(), 0.0) * dv);
+    solute_counts.push_back(view.solutes().size());
+  }
+  void finish(RunSummary& summary) override { summary.frames += 1000; }
+
+  long long started_at_ = -1;
+  std::vector<long long> steps;
+  std::vector<double> masses;
+  std::vector<std::size_t> solute_counts;
+
+ private:
+  long long every_;
+};
+
+}  // namespace
+
+TEST(RunScene, CallsObserversOnTheirStepsWithViewsOfTheSolver) {
+  const fs::path dir = fs::temp_directory_path() / "rwmi_test_run_observer";
+  fs::remove_all(dir);
+  RunOptions options;
+  options.out_dir = dir;
+  options.log = nullptr;
+  RecordingObserver recorder(5);
+  const RunSummary summary = run_scene(small_scene(), options, {&recorder});
+  EXPECT_EQ(recorder.started_at_, 0);
+  EXPECT_EQ(recorder.steps, (std::vector<long long>{0, 5, 10, 15, 20, 25}));
+  for (std::size_t k = 0; k < recorder.masses.size(); ++k) {
+    EXPECT_NEAR(recorder.masses[k], 2e-6, 2e-6 * 1e-12) << "step " << recorder.steps[k];
+    EXPECT_EQ(recorder.solute_counts[k], 2000u);
+  }
+  EXPECT_EQ(summary.frames, 1000);  // finish() ran once
+}
+
+TEST(RunScene, TimesEachStageIntoOneTable) {
+  RunOptions options;
+  options.out_dir = fs::temp_directory_path() / "rwmi_test_run_stages";
+  options.log = nullptr;
+  RecordingObserver recorder(10);
+  const RunSummary summary = run_scene(small_scene(), options, {&recorder});
+  // A prescribed flow, no bodies: no fluid or dem stage; solute every step; output on the 4
+  // scheduled steps; the observer on its own 3 steps (0, 10, 20) plus its finish().
+  std::vector<std::string> names;
+  for (const auto& row : summary.stages.rows()) names.push_back(row.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"solute", "output", "recorder"}));
+  EXPECT_EQ(summary.stages.rows()[0].calls, 25);
+  EXPECT_EQ(summary.stages.rows()[1].calls, 4);
+  EXPECT_EQ(summary.stages.rows()[2].calls, 3 + 1);
+  EXPECT_LE(summary.stages.total_seconds(), summary.wall_s);
+  const nlohmann::json j = summary.to_json();
+  ASSERT_EQ(j.at("stages").size(), 3u);
+  EXPECT_EQ(j.at("stages")[0].at("stage"), "solute");
+  EXPECT_EQ(j.at("stages")[0].at("calls"), 25);
+}
+
+TEST(RunScene, LeavesTheThreadCountAsItFoundIt) {
+  set_thread_count(3);
+  RunOptions options;
+  options.out_dir = fs::temp_directory_path() / "rwmi_test_run_threads";
+  options.log = nullptr;
+  options.threads = 1;
+  const RunSummary summary = run_scene(small_scene(), options);
+  EXPECT_EQ(summary.threads, 1);
+  EXPECT_EQ(thread_count(), 3);
+  set_thread_count(0);
 }

@@ -47,8 +47,8 @@ std::array<double, 3> foreground_centroid(vtkImageData* image, const std::array<
   return {n ? sx / n : -1, n ? sy / n : -1, n};
 }
 
-vis::RenderSettings plain_settings() {
-  vis::RenderSettings s;
+RenderSettings plain_settings() {
+  RenderSettings s;
   s.width = 160;
   s.height = 120;
   s.outline = s.scalar_bar = s.time_label = false;
@@ -76,7 +76,7 @@ TEST(Snapshot, IsosurfaceFollowsTheField) {
   // A blob moved by +x in the solver's array moves right in a front view (x to the right).
   const auto g = small_grid();
   auto s = plain_settings();
-  s.camera.preset = vis::CameraPreset::kFront;
+  s.camera.preset = CameraPreset::kFront;
   s.isosurface.opacity = 1.0;
   vis::SnapshotRenderer r(s, g, "unused");
   std::vector<double> c = gaussian(g, Vec3(0.003, 0.005, 0.005), 0.0015);
@@ -94,7 +94,7 @@ TEST(Snapshot, IsosurfaceFollowsTheField) {
 TEST(Snapshot, BodyPoseMovesAndRotatesTheMesh) {
   const auto g = small_grid();
   auto s = plain_settings();
-  s.camera.preset = vis::CameraPreset::kFront;
+  s.camera.preset = CameraPreset::kFront;
   vis::SnapshotRenderer r(s, g, "unused");
   // An elongated two-ball particle along its body x axis.
   const int shape =
@@ -168,9 +168,9 @@ TEST(Snapshot, VelocityMagnitudeSlice) {
   const auto g = small_grid();
   auto s = plain_settings();
   s.isosurface.enabled = false;
-  s.slice.field = vis::SliceField::kVelocityMagnitude;
+  s.slice.field = SliceField::kVelocityMagnitude;
   s.slice.axis = 2;
-  s.camera.preset = vis::CameraPreset::kTop;
+  s.camera.preset = CameraPreset::kTop;
   vis::SnapshotRenderer r(s, g, "unused");
   std::vector<float> ux(g.node_count()), zero(g.node_count(), 0.0f);
   for (std::size_t n = 0; n < ux.size(); ++n) ux[n] = float(n % 16) / 15.0f;

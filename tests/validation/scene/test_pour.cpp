@@ -18,6 +18,7 @@
 #include <fstream>
 
 #include "solver/scene/scene_parser.hpp"
+#include "solver/scene/run.hpp"
 #include "solver/scene/simulation.hpp"
 
 using namespace rwmi;
@@ -71,8 +72,8 @@ vtkSmartPointer<vtkPolyData> read_vtp(const fs::path& vtp) {
 }
 
 void expect_at_rest(const Pour& p) {
-  ASSERT_TRUE(p.summary.particles);
-  const RunSummary::Particles& r = *p.summary.particles;
+  ASSERT_TRUE(p.summary.bodies);
+  const BodyTotals& r = *p.summary.bodies;
   double mgr = 0.0;
   for (const BodyConfig& b : p.scene.particles.bodies) {
     const ParticleShapeConfig& s = p.scene.particles.shapes[b.shape];
@@ -125,7 +126,7 @@ TEST(DemPourQuick, SettlesToRest) {
 TEST(DemPourFull, FiveHundredParticlesSettle) {
   const Pour p = run_pour({}, "full");
   expect_at_rest(p);
-  EXPECT_GT(p.summary.particles->packing_fraction, 0.52);
-  EXPECT_LT(p.summary.particles->packing_fraction, 0.70);
+  EXPECT_GT(p.summary.bodies->packing_fraction, 0.52);
+  EXPECT_LT(p.summary.bodies->packing_fraction, 0.70);
 }
 #endif

@@ -4,11 +4,11 @@
 #include <string>
 
 #include "solver/common/error.hpp"
-#include "vis/render_settings.hpp"
+#include "solver/scene/render_settings.hpp"
 
 using nlohmann::json;
 using rwmi::InputError;
-using namespace rwmi::vis;
+using namespace rwmi;
 
 namespace {
 

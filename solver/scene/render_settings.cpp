@@ -1,4 +1,4 @@
-#include "vis/render_settings.hpp"
+#include "solver/scene/render_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "solver/common/error.hpp"
 
-namespace rwmi::vis {
+namespace rwmi {
 namespace {
 
 using nlohmann::json;
@@ -292,4 +292,4 @@ json to_json(const RenderSettings& s) {
           {"fps", s.fps}};
 }
 
-}  // namespace rwmi::vis
+}  // namespace rwmi

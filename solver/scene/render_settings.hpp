@@ -1,13 +1,13 @@
 #pragma once
-// What a snapshot shows: the scene's `output.render` section (docs/vis.md lists every key
-// with its default and range).
+// What a snapshot shows: the scene's `output.render` section (docs/vis.md lists every key with its
+// default and range). Plain data parsed with the scene; vis/ reads it, the solver renders nothing.
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <string>
 #include <vector>
 
-namespace rwmi::vis {
+namespace rwmi {
 
 enum class Colormap { kViridis, kCoolWarm, kRainbow, kGrey };
 Colormap parse_colormap(const std::string& name, const std::string& key);  // throws InputError
@@ -71,4 +71,4 @@ RenderSettings parse_render_settings(const nlohmann::json& object,
 // The settings as JSON (same schema; parse_render_settings(to_json(s)) == s).
 nlohmann::json to_json(const RenderSettings& settings);
 
-}  // namespace rwmi::vis
+}  // namespace rwmi

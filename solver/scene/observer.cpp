@@ -1,0 +1,51 @@
+#include "solver/scene/observer.hpp"
+
+#include "solver/scene/simulation.hpp"
+
+namespace rwmi::scene {
+
+StepView::StepView(Simulation& simulation, const std::vector<ShapeMesh>& shape_meshes)
+    : simulation_(simulation), meshes_(shape_meshes) {}
+
+long long StepView::step() const {
+  return simulation_.step();
+}
+
+double StepView::time() const {
+  return simulation_.time();
+}
+
+const Scene& StepView::scene() const {
+  return simulation_.scene();
+}
+
+const NodeGrid& StepView::grid() const {
+  return simulation_.grid();
+}
+
+const SoluteParticles& StepView::solutes() const {
+  return simulation_.solutes();
+}
+
+const std::vector<double>& StepView::concentration() const {
+  static const std::vector<double> kNoField;
+  return simulation_.scene().solute.enabled ? simulation_.concentration() : kNoField;
+}
+
+FluidFields StepView::fluid() const {
+  return simulation_.fluid_fields();
+}
+
+std::size_t StepView::body_count() const {
+  return simulation_.dem() ? simulation_.dem()->bodies().size() : 0;
+}
+
+int StepView::body_shape(std::size_t body) const {
+  return simulation_.dem()->bodies().shape[body];
+}
+
+Pose StepView::body_shape_pose(std::size_t body) const {
+  return simulation_.dem()->shape_frame_pose(body);
+}
+
+}  // namespace rwmi::scene

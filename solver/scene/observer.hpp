@@ -1,0 +1,64 @@
+#pragma once
+// Observers of a run (DESIGN.md, "One time step", stage 6): the time loop calls each observer on
+// the steps it asks for and gives it read-only views of the solver's arrays (no copies). The
+// solver itself writes the VTK series (solver/io); vis/ implements observers for snapshots and
+// movies, and pipelines/rwmi wires them into a run, so no solver library links a renderer.
+#include <array>
+#include <vector>
+
+#include "solver/common/pose.hpp"
+#include "solver/rwm/node_grid.hpp"
+#include "solver/rwm/solute_particles.hpp"
+#include "solver/scene/body_output.hpp"
+#include "solver/scene/scene.hpp"
+#include "solver/scene/scene_output.hpp"
+
+namespace rwmi::scene {
+
+class Simulation;
+struct RunSummary;
+
+// The state of a run at one step, as views into the solver's own storage. Valid during the
+// observer call it is passed to.
+class StepView {
+ public:
+  StepView(Simulation& simulation, const std::vector<ShapeMesh>& shape_meshes);
+
+  long long step() const;
+  double time() const;  // [s]
+  const Scene& scene() const;
+  const NodeGrid& grid() const;
+  const SoluteParticles& solutes() const;
+  // Concentration on the nodes (Eq. 16, kg/m^3); binned on the first call of a step, then
+  // cached. Empty without solute.
+  const std::vector<double>& concentration() const;
+  // SI density and velocity of the lattice Boltzmann fluid (null members unless fluid = lbm).
+  FluidFields fluid() const;
+  std::size_t body_count() const;
+  int body_shape(std::size_t body) const;  // index into scene().bodies.shapes / shape_meshes()
+  Pose body_shape_pose(std::size_t body) const;  // shape-file frame -> world
+  // One closed surface mesh per body shape, in its shape-file frame (built once per run, and
+  // only when a body output or an observer needs it).
+  const std::vector<ShapeMesh>& shape_meshes() const { return meshes_; }
+
+ private:
+  Simulation& simulation_;
+  const std::vector<ShapeMesh>& meshes_;
+};
+
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  // Its row in the run's stage table (e.g. "render").
+  virtual const char* stage_name() const = 0;
+  // Whether the observer needs the body surface meshes (StepView::shape_meshes).
+  virtual bool needs_shape_meshes() const { return false; }
+  // Once, before step 0 is observed.
+  virtual void start(const StepView& view) { (void)view; }
+  virtual bool due(long long step) const = 0;
+  virtual void observe(const StepView& view) = 0;
+  // Once, after the last step (e.g. encode a movie); may add to the summary.
+  virtual void finish(RunSummary& summary) { (void)summary; }
+};
+
+}  // namespace rwmi::scene

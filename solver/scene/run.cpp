@@ -1,0 +1,144 @@
+#include "solver/scene/run.hpp"
+
+#include <memory>
+
+#include "solver/common/parallel.hpp"
+#include "solver/common/progress.hpp"
+#include "solver/common/timer.hpp"
+#include "solver/io/atomic_file.hpp"
+#include "solver/scene/body_output.hpp"
+#include "solver/scene/module_plan.hpp"
+#include "solver/scene/particle_system.hpp"
+#include "solver/scene/scene_output.hpp"
+#include "solver/scene/simulation.hpp"
+
+namespace rwmi::scene {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Stage 6 of the time step: the solver's VTK series on scheduled steps, then the observers on
+// the steps they ask for; each timed into the simulation's stage table.
+class RunOutputs {
+ public:
+  RunOutputs(Simulation& sim, const ModulePlan& plan, const fs::path& dir,
+             const std::vector<Observer*>& observers)
+      : sim_(sim),
+        plan_(plan),
+        output_(sim.scene(), dir, sim.grid(), sim.sampler()),
+        observers_(observers),
+        output_stage_(sim.stages().add("output")) {
+    const OutputConfig& out = sim.scene().output;
+    if (sim.dem() && needs_shape_meshes()) meshes_ = shape_meshes(sim.scene(), out.surface_cells);
+    if (sim.dem() && out.bodies_enabled)
+      bodies_ = std::make_unique<BodyOutput>(dir, output_.step_digits(),
+                                             out.body_surfaces ? &meshes_ : nullptr);
+    for (Observer* o : observers_) observer_stages_.push_back(sim.stages().add(o->stage_name()));
+    const StepView view(sim_, meshes_);
+    for (Observer* o : observers_) o->start(view);
+  }
+
+  // Everything due at the simulation's current step (step 0 always writes the VTK series).
+  void at_step() {
+    const long long step = sim_.step();
+    if (step == 0 || plan_.schedule.writes_at(step)) write_series();
+    const StepView view(sim_, meshes_);
+    for (std::size_t k = 0; k < observers_.size(); ++k) {
+      if (!observers_[k]->due(step)) continue;
+      StageClock clock(sim_.stages(), observer_stages_[k]);
+      observers_[k]->observe(view);
+    }
+  }
+
+  void finish(RunSummary& summary) {
+    for (std::size_t k = 0; k < observers_.size(); ++k) {
+      StageClock clock(sim_.stages(), observer_stages_[k]);
+      observers_[k]->finish(summary);
+    }
+    summary.outputs = outputs_;
+  }
+
+ private:
+  bool needs_shape_meshes() const {
+    const OutputConfig& out = sim_.scene().output;
+    bool needed = out.bodies_enabled && out.body_surfaces;
+    for (const Observer* o : observers_) needed = needed || o->needs_shape_meshes();
+    return needed;
+  }
+
+  void write_series() {
+    StageClock clock(sim_.stages(), output_stage_);
+    sim_.check_state();
+    static const std::vector<double> kNoField;
+    const auto& c = plan_.bin_concentration ? sim_.concentration() : kNoField;
+    output_.write(sim_.step(), sim_.time(), sim_.solutes(), c, sim_.fluid_fields());
+    if (bodies_) bodies_->write(sim_.step(), sim_.time(), *sim_.dem());
+    ++outputs_;
+  }
+
+  Simulation& sim_;
+  const ModulePlan& plan_;
+  SceneOutput output_;
+  std::vector<ShapeMesh> meshes_;
+  std::unique_ptr<BodyOutput> bodies_;
+  std::vector<Observer*> observers_;
+  int output_stage_;
+  std::vector<int> observer_stages_;
+  long long outputs_ = 0;
+};
+
+std::optional<BodyTotals> final_body_totals(const Simulation& sim) {
+  if (!sim.dem()) return std::nullopt;
+  BodyTotals totals = sim.body_totals();
+  totals.kinetic_energy_j = dem::total_kinetic_energy(sim.dem()->bodies());
+  totals.final_overlap_ratio = sim.dem()->stats().max_overlap_ratio;
+  const BedReport bed = bed_packing(*sim.dem(), sim.scene());
+  totals.packing_fraction = bed.packing_fraction;
+  totals.bed_height_m = bed.bed_height;
+  return totals;
+}
+
+}  // namespace
+
+fs::path run_output_dir(const Scene& scene, const RunOptions& options) {
+  return options.out_dir ? *options.out_dir : scene.output.dir;
+}
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options,
+                     const std::vector<Observer*>& observers) {
+  Stopwatch total;
+  const ScopedThreadCount threads(options.threads ? *options.threads : scene.numerics.threads);
+  const ModulePlan plan = make_plan(scene);
+  const fs::path dir = run_output_dir(scene, options);
+  if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
+
+  Simulation sim(scene);
+  RunOutputs outputs(sim, plan, dir, observers);
+  io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
+  outputs.at_step();
+  ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,
+                            options.log ? options.log : stderr, options.progress_interval_s);
+  for (long long step = 1; step <= scene.numerics.steps; ++step) {
+    sim.advance();
+    outputs.at_step();
+    if (options.log) progress.update(step);
+  }
+  if (options.log) progress.finish();
+
+  RunSummary summary;
+  outputs.finish(summary);
+  summary.steps = scene.numerics.steps;
+  summary.simulated_time_s = sim.time();
+  summary.threads = thread_count();
+  summary.solute_steps = sim.solute_steps();
+  summary.ledger = sim.ledger();
+  summary.bodies = final_body_totals(sim);
+  summary.stages = sim.stages();
+  summary.wall_s = total.seconds();
+  io::write_text_atomically(dir / "summary.json", summary.to_json().dump(2) + "\n");
+  if (options.log) std::fprintf(options.log, "%s", summary.text().c_str());
+  return summary;
+}
+
+}  // namespace rwmi::scene

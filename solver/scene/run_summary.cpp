@@ -1,0 +1,102 @@
+#include "solver/scene/run_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "solver/common/error.hpp"
+#include "solver/rwm/solute_domain.hpp"
+
+namespace rwmi::scene {
+
+namespace {
+
+double rate(double count, double seconds) {
+  return seconds > 0 ? count / seconds : 0.0;
+}
+
+std::string body_text(const BodyTotals& p, double dem_wall_s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "bodies (dem): %zu bodies, %lld DEM steps (%.1f steps/s, %.3g contacts/s), "
+                "approximate solves %zu, failed %zu, max overlap %.3f R_s\n",
+                p.bodies, p.dem_steps, rate(p.dem_steps, dem_wall_s), rate(p.contacts, dem_wall_s),
+                p.approximate, p.failed, p.max_overlap_ratio);
+  std::string out = line;
+  std::snprintf(line, sizeof line, "bodies at the end: kinetic energy %.4g J, max overlap %.3g R_s",
+                p.kinetic_energy_j, p.final_overlap_ratio);
+  out += line;
+  if (std::isfinite(p.packing_fraction)) {
+    std::snprintf(line, sizeof line, ", bed height %.4g m, packing fraction %.3f", p.bed_height_m,
+                  p.packing_fraction);
+    out += line;
+  }
+  return out + "\n";
+}
+
+nlohmann::json body_json(const BodyTotals& p, double dem_wall_s) {
+  return {
+      {"bodies", p.bodies},
+      {"dem_steps", p.dem_steps},
+      {"dem_steps_per_s", rate(p.dem_steps, dem_wall_s)},
+      {"contacts_per_s", rate(p.contacts, dem_wall_s)},
+      {"approximate_solves", p.approximate},
+      {"failed_solves", p.failed},
+      {"max_overlap_ratio", p.max_overlap_ratio},
+      {"final_overlap_ratio", p.final_overlap_ratio},
+      {"kinetic_energy_J", p.kinetic_energy_j},
+      {"bed_height_m", p.bed_height_m},
+      {"packing_fraction", std::isfinite(p.packing_fraction) ? nlohmann::json(p.packing_fraction)
+                                                             : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json ledger_json(const SoluteLedger& ledger) {
+  nlohmann::json left = nlohmann::json::object();
+  for (int f = 0; f < 6; ++f) left[face_name(f)] = ledger.left[f];
+  return {{"injected", ledger.injected},
+          {"present", ledger.present},
+          {"left", left},
+          {"removed", ledger.removed},
+          {"balanced", ledger.balanced()}};
+}
+
+}  // namespace
+
+double RunSummary::solute_steps_per_s() const {
+  return rate(solute_steps, stages.seconds("solute"));
+}
+
+std::string RunSummary::text() const {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "summary: %lld steps, t = %s s, wall time %.3f s, %.1f steps/s, %.2f M solute "
+                "particle-steps/s on %d thread(s), %lld output steps\n",
+                steps, format_number(simulated_time_s).c_str(), wall_s, steps_per_s(),
+                solute_steps_per_s() / 1e6, threads, outputs);
+  std::string out = line + stages.text(wall_s);
+  if (bodies) out += body_text(*bodies, stages.seconds("dem"));
+  if (frames > 0) {
+    std::snprintf(line, sizeof line, "snapshots: %lld frame(s)%s%s\n", frames,
+                  movie.empty() ? "" : ", movie ", movie.c_str());
+    out += line;
+  }
+  return out + "solute ledger: " + ledger.summary() + "\n";
+}
+
+nlohmann::json RunSummary::to_json() const {
+  nlohmann::json out = {{"steps", steps},
+                        {"simulated_time_s", simulated_time_s},
+                        {"wall_time_s", wall_s},
+                        {"stages", stages.to_json(wall_s)},
+                        {"snapshots", frames},
+                        {"movie", movie},
+                        {"solute_particle_steps", solute_steps},
+                        {"solute_particle_steps_per_s", solute_steps_per_s()},
+                        {"steps_per_s", steps_per_s()},
+                        {"threads", threads},
+                        {"output_steps", outputs},
+                        {"ledger", ledger_json(ledger)}};
+  if (bodies) out["bodies"] = body_json(*bodies, stages.seconds("dem"));
+  return out;
+}
+
+}  // namespace rwmi::scene

@@ -1,0 +1,63 @@
+#include "vis/snapshot_observer.hpp"
+
+#include "solver/scene/run_summary.hpp"
+#include "vis/movie.hpp"
+
+namespace rwmi::vis {
+
+SnapshotObserver::SnapshotObserver(RenderSettings settings, std::filesystem::path output_dir)
+    : settings_(std::move(settings)), dir_(std::move(output_dir)) {}
+
+void SnapshotObserver::start(const scene::StepView& view) {
+  const NodeGrid& grid = view.grid();
+  renderer_ = std::make_unique<SnapshotRenderer>(settings_, GridGeometry{grid.n, grid.lo, grid.dx},
+                                                 dir_.string());
+  if (!settings_.particles) return;
+  std::vector<int> shape_ids;
+  for (const scene::ShapeMesh& m : view.shape_meshes())
+    shape_ids.push_back(renderer_->add_shape(m.vertices, m.triangles));
+  for (std::size_t i = 0; i < view.body_count(); ++i)
+    renderer_->add_body(shape_ids.at(static_cast<std::size_t>(view.body_shape(i))));
+}
+
+bool SnapshotObserver::due(long long step) const {
+  return renderer_ && renderer_->due(static_cast<long>(step));
+}
+
+Frame SnapshotObserver::frame_of(const scene::StepView& view) const {
+  Frame frame;
+  frame.step = static_cast<long>(view.step());
+  frame.time = view.time();
+  if (view.scene().solute.enabled) frame.concentration = FieldView(view.concentration());
+  const scene::FluidFields fluid = view.fluid();
+  if (fluid.velocity)
+    frame.velocity = {FieldView((*fluid.velocity)[0]), FieldView((*fluid.velocity)[1]),
+                      FieldView((*fluid.velocity)[2])};
+  const SoluteParticles& p = view.solutes();
+  frame.solute = {p.x.data(), p.y.data(), p.z.data(), p.size()};
+  if (settings_.particles)
+    for (std::size_t i = 0; i < view.body_count(); ++i)
+      frame.body_poses.push_back(view.body_shape_pose(i));
+  return frame;
+}
+
+void SnapshotObserver::observe(const scene::StepView& view) {
+  renderer_->write(frame_of(view));
+  ++frames_;
+}
+
+void SnapshotObserver::finish(scene::RunSummary& summary) {
+  summary.frames += frames_;
+  if (frames_ > 0 && settings_.movie)
+    summary.movie = encode_movie(dir_.string(), settings_.fps).path;
+}
+
+std::vector<std::unique_ptr<scene::Observer>> make_scene_observers(
+    const scene::Scene& scene, const std::filesystem::path& dir) {
+  std::vector<std::unique_ptr<scene::Observer>> observers;
+  if (scene.output.render)
+    observers.push_back(std::make_unique<SnapshotObserver>(scene.output.render_settings, dir));
+  return observers;
+}
+
+}  // namespace rwmi::vis
