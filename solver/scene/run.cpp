@@ -53,8 +53,9 @@ class RunOutputs {
 
   void finish(RunSummary& summary) {
     for (std::size_t k = 0; k < observers_.size(); ++k) {
-      StageClock clock(sim_.stages(), observer_stages_[k]);
+      Stopwatch clock;
       observers_[k]->finish(summary);
+      sim_.stages().add_seconds(observer_stages_[k], clock.seconds());
     }
     summary.outputs = outputs_;
   }

@@ -17,6 +17,10 @@ void StageTable::record(int stage, double seconds) {
   ++row.calls;
 }
 
+void StageTable::add_seconds(int stage, double seconds) {
+  rows_.at(static_cast<std::size_t>(stage)).seconds += seconds;
+}
+
 double StageTable::seconds(const std::string& name) const {
   for (const Row& row : rows_)
     if (row.name == name) return row.seconds;

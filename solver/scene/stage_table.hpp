@@ -20,7 +20,8 @@ class StageTable {
 
   // The row of `name`, added at the end if new; returns its index.
   int add(const std::string& name);
-  void record(int stage, double seconds);
+  void record(int stage, double seconds);       // one call of the stage
+  void add_seconds(int stage, double seconds);  // time outside its calls (e.g. a final movie)
   const std::vector<Row>& rows() const { return rows_; }
   double seconds(const std::string& name) const;  // 0 for a stage that is not in the table
   double total_seconds() const;

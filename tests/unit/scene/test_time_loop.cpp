@@ -222,13 +222,13 @@ TEST(RunScene, TimesEachStageIntoOneTable) {
   RecordingObserver recorder(10);
   const RunSummary summary = run_scene(small_scene(), options, {&recorder});
   // A prescribed flow, no bodies: no fluid or dem stage; solute every step; output on the 4
-  // scheduled steps; the observer on its own 3 steps (0, 10, 20) plus its finish().
+  // scheduled steps; the observer on its own 3 steps (0, 10, 20).
   std::vector<std::string> names;
   for (const auto& row : summary.stages.rows()) names.push_back(row.name);
   EXPECT_EQ(names, (std::vector<std::string>{"solute", "output", "recorder"}));
   EXPECT_EQ(summary.stages.rows()[0].calls, 25);
   EXPECT_EQ(summary.stages.rows()[1].calls, 4);
-  EXPECT_EQ(summary.stages.rows()[2].calls, 3 + 1);
+  EXPECT_EQ(summary.stages.rows()[2].calls, 3);  // finish() adds time, not a call
   EXPECT_LE(summary.stages.total_seconds(), summary.wall_s);
   const nlohmann::json j = summary.to_json();
   ASSERT_EQ(j.at("stages").size(), 3u);
