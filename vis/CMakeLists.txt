@@ -17,7 +17,7 @@ target_link_options(rwmi_osmesa INTERFACE
 
 set(RWMI_VIS_SOURCES offscreen.cpp)
 foreach(src render_settings.cpp snapshot.cpp colormap.cpp chart.cpp movie.cpp panel.cpp
-    metaball_mesh.cpp image_compare.cpp)
+    image_compare.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
     list(APPEND RWMI_VIS_SOURCES ${src})
   endif()

@@ -5,7 +5,7 @@
 //
 // Typical use from the time loop (see docs/vis.md):
 //   vis::SnapshotRenderer snapshots(settings, {cells, lo, dx}, out_dir);
-//   int shape = snapshots.add_shape(vis::metaball_surface(points, weights));   // once
+//   int shape = snapshots.add_shape(metaball_surface_mesh(shape));   // once (solver/shape)
 //   snapshots.add_body(shape);                                                  // per body
 //   ...
 //   if (snapshots.due(step)) {

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "pipelines/rwmi/commands.hpp"
-#include "solver/dem/mass_properties.hpp"
-#include "solver/dem/shape_file.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/shape_file.hpp"
 #include "solver/imaging/shape_features.hpp"
 
 namespace rwmi {

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "solver/dem/mass_properties.hpp"
-#include "solver/dem/shape_file.hpp"
-#include "solver/dem/sphero_metaball.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/shape_file.hpp"
+#include "solver/shape/sphero_metaball.hpp"
 
 namespace rwmi::dem {
 

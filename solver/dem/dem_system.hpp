@@ -15,7 +15,7 @@
 #include "solver/dem/contact_law.hpp"
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/common/pose.hpp"
 #include "solver/dem/rigid_body.hpp"
 #include "solver/dem/wall.hpp"
 

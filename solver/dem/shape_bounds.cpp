@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "solver/common/parallel.hpp"
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi::dem {
 

@@ -1,6 +1,6 @@
-# Metaball-Imaging, metaball surface meshes and shape features (uses VTK; solver/dem stays
-# VTK-free).
+# Metaball-Imaging (surface mesh -> control points and weights), mesh I/O and shape features.
+# Uses the shape module and its mesher; independent of the DEM.
 rwmi_add_module(imaging
-  SOURCES metaball_surface.cpp mesh_io.cpp shape_features.cpp metaball_imaging.cpp
-  DEPS rwmi::dem VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersGeneral
-       VTK::FiltersModeling VTK::IOXML VTK::IOGeometry VTK::IOPLY)
+  SOURCES mesh_io.cpp shape_features.cpp metaball_imaging.cpp
+  DEPS rwmi::shape rwmi::shape_mesh VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore
+       VTK::FiltersGeneral VTK::FiltersModeling VTK::IOXML VTK::IOGeometry VTK::IOPLY)

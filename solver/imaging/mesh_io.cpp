@@ -20,7 +20,7 @@
 #include <fstream>
 
 #include "solver/common/error.hpp"
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {
 namespace {

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "solver/common/error.hpp"
-#include "solver/dem/mass_properties.hpp"
-#include "solver/dem/metaball_fit.hpp"
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/metaball_fit.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {
 namespace {

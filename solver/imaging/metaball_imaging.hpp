@@ -10,7 +10,7 @@
 //     that captures the principal contour.
 //  3. Refinement: the weights by non-negative least squares of f = 1 on the surface samples,
 //     then positions and weights together by Levenberg–Marquardt on the distance residual
-//     (f − 1)/|∇f| (solver/dem/metaball_fit.hpp).
+//     (f − 1)/|∇f| (solver/shape/metaball_fit.hpp).
 //  4. Clean-up: control points carrying detached blobs are dropped, then every point whose
 //     removal does not raise the two-way mean surface distance; one common weight factor in
 //     [1/2, 2] restores the volume.
@@ -19,7 +19,7 @@
 
 #include <string>
 
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 class vtkPolyData;
 

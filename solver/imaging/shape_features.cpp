@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "solver/common/parallel.hpp"
-#include "solver/dem/mass_properties.hpp"
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {
 namespace {

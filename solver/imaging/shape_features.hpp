@@ -11,7 +11,7 @@
 // (exactly linear in the distance for a sphere) contoured by oriented marching squares, whose
 // segments give the area (Green) and the perimeter.
 #include "solver/common/vec.hpp"
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi {
 

@@ -3,7 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkPolyData.h>
 
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/surface_mesh.hpp"
 #include "solver/scene/scene_output.hpp"
 
 namespace rwmi::scene {

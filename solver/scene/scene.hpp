@@ -15,7 +15,7 @@
 #include "solver/dem/contact_law.hpp"
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 #include "solver/dem/wall.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"

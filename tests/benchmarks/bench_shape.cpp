@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "solver/common/parallel.hpp"
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace {
 

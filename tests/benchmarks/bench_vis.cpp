@@ -10,7 +10,7 @@
 
 #include "solver/common/parallel.hpp"
 #include "solver/common/rng.hpp"
-#include "vis/metaball_mesh.hpp"
+#include "solver/shape/surface_mesh.hpp"
 #include "vis/snapshot.hpp"
 
 namespace {
@@ -26,7 +26,7 @@ void snapshot_frame(benchmark::State& state, int n, bool write_png, int threads)
   const std::string out = (std::filesystem::temp_directory_path() / "rwmi_bench_vis").string();
   vis::SnapshotRenderer renderer(settings, grid, out);
   renderer.add_body(renderer.add_shape(
-      vis::metaball_surface({{-0.01, 0, 0}, {0.01, 0, 0.005}}, {1e-4, 8e-5}, 40)));
+      metaball_surface_mesh(Metaball({{-0.01, 0, 0}, {0.01, 0, 0.005}}, {1e-4, 8e-5}), {40, true})));
 
   std::vector<double> c(grid.node_count());
   std::vector<double> x(200000), y(x.size()), z(x.size());

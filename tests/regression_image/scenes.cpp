@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "solver/common/rng.hpp"
+#include "solver/shape/surface_mesh.hpp"
 #include "vis/chart.hpp"
-#include "vis/metaball_mesh.hpp"
 #include "vis/snapshot.hpp"
 
 namespace rwmi::regression {
@@ -63,7 +63,8 @@ vtkSmartPointer<vtkImageData> metaball_particle_scene(bool altered) {
   // Three control points along x, weights in m^2 (f = sum k / r^2 = 1 on the surface).
   const std::vector<Vec3> centres = {{-0.006, 0, 0}, {0, 0, 0.002}, {0.007, 0, -0.001}};
   const std::vector<double> weights = {2.5e-5, 3.0e-5, 1.5e-5};
-  renderer.add_body(renderer.add_shape(vis::metaball_surface(centres, weights, 40)));
+  renderer.add_body(
+      renderer.add_shape(metaball_surface_mesh(Metaball(centres, weights), {40, true})));
 
   std::vector<double> x, y, z;  // a helix of solute points around the particle
   for (int i = 0; i < 600; ++i) {

@@ -3,7 +3,7 @@
 if(TARGET rwmi_vis)
   rwmi_add_test(image_regression
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_image_regression.cpp ${CMAKE_CURRENT_LIST_DIR}/scenes.cpp
-    DEPS rwmi::vis LABELS image)
+    DEPS rwmi::vis rwmi::shape_mesh LABELS image)
   set_target_properties(image_regression PROPERTIES ENABLE_EXPORTS ON)
   target_compile_definitions(image_regression PRIVATE
     RWMI_BASELINE_DIR="${CMAKE_CURRENT_LIST_DIR}/baselines"

@@ -1,4 +1,4 @@
-foreach(module common lbm dem rwm imaging coupling io scene vis pipelines)
+foreach(module common shape lbm dem rwm imaging coupling io scene vis pipelines)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,8 +1,9 @@
-# Imaging: metaball surface meshes, shape features (Table 1), Metaball-Imaging of the bunny.
+# Imaging: mesh I/O, shape features (Table 1), Metaball-Imaging of the bunny. (The metaball
+# surface mesher is tested in tests/unit/shape.)
 if(NOT TARGET rwmi_imaging)
   return()
 endif()
-rwmi_add_test(imaging_test_metaball_surface SOURCES test_metaball_surface.cpp
+rwmi_add_test(imaging_test_mesh_io SOURCES test_mesh_io.cpp
   DEPS rwmi::imaging LABELS unit)
 rwmi_add_test(imaging_test_shape_features SOURCES test_shape_features.cpp
   DEPS rwmi::imaging LABELS quick)

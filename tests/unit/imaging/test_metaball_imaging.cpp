@@ -9,7 +9,7 @@
 
 #include "solver/imaging/mesh_io.hpp"
 #include "solver/imaging/metaball_imaging.hpp"
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {
 namespace {

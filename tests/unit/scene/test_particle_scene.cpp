@@ -8,7 +8,7 @@
 #include <random>
 
 #include "solver/common/error.hpp"
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 #include "solver/dem/shape_bounds.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_parser.hpp"

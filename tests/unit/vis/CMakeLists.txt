@@ -9,7 +9,7 @@ foreach(src ${RWMI_VIS_TESTS})
   if(name STREQUAL "test_paraview")
     continue()
   endif()
-  rwmi_add_test(vis_${name} SOURCES ${src} DEPS rwmi::vis LABELS unit)
+  rwmi_add_test(vis_${name} SOURCES ${src} DEPS rwmi::vis rwmi::shape_mesh LABELS unit)
   set_target_properties(vis_${name} PROPERTIES ENABLE_EXPORTS ON)
   target_compile_definitions(vis_${name} PRIVATE
     RWMI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")

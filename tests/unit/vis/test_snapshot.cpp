@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "vis/metaball_mesh.hpp"
+#include "solver/shape/surface_mesh.hpp"
 #include "vis/snapshot.hpp"
 
 using namespace rwmi;
@@ -98,7 +98,7 @@ TEST(Snapshot, BodyPoseMovesAndRotatesTheMesh) {
   vis::SnapshotRenderer r(s, g, "unused");
   // An elongated two-ball particle along its body x axis.
   const int shape =
-      r.add_shape(vis::metaball_surface({{-0.0012, 0, 0}, {0.0012, 0, 0}}, {6e-7, 6e-7}, 32));
+      r.add_shape(metaball_surface_mesh(Metaball({{-0.0012, 0, 0}, {0.0012, 0, 0}}, {6e-7, 6e-7}), {32, true}));
   r.add_body(shape);
   vis::Frame f;
   f.body_poses = {{Vec3(0.005, 0.005, 0.004), Eigen::Quaterniond::Identity()}};

@@ -1,15 +1,20 @@
 #pragma once
-// Watertight triangle mesh of a metaball surface f = 1 in its body frame: f sampled on a
-// vtkImageData over the padded AABB, vtkFlyingEdges3D at iso-value 1, every vertex then
-// projected onto f = 1 along ∇f (Metaball::project_to_surface), normals = −∇f/|∇f|. Built
-// once per shape; posed copies are cheap point transforms. The mesh is closed because the
-// sampled box contains the whole solid with at least two empty cells on every side.
+// The metaball surface mesher (target rwmi_shape_mesh; the only one in rwmi: scenes' body
+// output and snapshots, Metaball-Imaging, shape features, vis tests, the image-regression
+// scenes and the benchmarks all mesh through it).
+//
+// Watertight triangle mesh of a metaball surface f = 1 (paper Eq. 3) in its body frame: f
+// sampled on a vtkImageData over the padded AABB, vtkFlyingEdges3D at iso-value 1, every
+// vertex then projected onto f = 1 along ∇f (Metaball::project_to_surface), outward normals
+// = −∇f/|∇f| (analytic, so shading needs no normals filter). Built once per shape; posed
+// copies are cheap point transforms. The mesh is closed because the sampled box contains the
+// whole solid with at least two empty cells on every side.
 #include <vtkSmartPointer.h>
 
 #include <string>
 
-#include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/shape/metaball.hpp"
+#include "solver/common/pose.hpp"
 
 class vtkPolyData;
 

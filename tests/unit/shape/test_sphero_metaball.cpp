@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "solver/common/error.hpp"
-#include "solver/dem/mass_properties.hpp"
-#include "solver/dem/metaball_fit.hpp"
-#include "solver/dem/sphero_metaball.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/metaball_fit.hpp"
+#include "solver/shape/sphero_metaball.hpp"
 
 namespace rwmi {
 namespace {

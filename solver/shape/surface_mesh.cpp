@@ -1,4 +1,4 @@
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkCellArrayIterator.h>

@@ -14,7 +14,7 @@
 // distance residual (f_c − 1)/|∇f_c|. The achieved deviation is measured both ways:
 //   target → dilated:  | dist(s_j, core) − R_s |  over target samples,
 //   dilated → target:  | dist(c_j + R_s m_j, target) |  over core samples c_j, normals m_j.
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi {
 

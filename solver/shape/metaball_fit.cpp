@@ -1,4 +1,4 @@
-#include "solver/dem/metaball_fit.hpp"
+#include "solver/shape/metaball_fit.hpp"
 
 // gcc 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 GEMM packing (the
 // warning fires at template instantiation, so it is silenced for this file).

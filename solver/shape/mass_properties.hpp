@@ -12,8 +12,8 @@
 // converges spectrally (1e-10 at the default resolution for the test shapes); rays tangent
 // to a non-star-shaped surface give an integrable kink and ~1e-5 relative error.
 #include "solver/common/vec.hpp"
-#include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/shape/metaball.hpp"
+#include "solver/common/pose.hpp"
 
 namespace rwmi {
 

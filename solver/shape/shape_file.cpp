@@ -1,4 +1,4 @@
-#include "solver/dem/shape_file.hpp"
+#include "solver/shape/shape_file.hpp"
 
 #include <cstdio>
 #include <fstream>

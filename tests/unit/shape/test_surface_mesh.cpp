@@ -1,16 +1,15 @@
 // Surface meshes of f = 1: closed, manifold, genus 0, vertices on the surface, volume and area
-// against the analytic sphere and the ray-integrated mass properties; posed copies.
+// against the analytic sphere and the ray-integrated mass properties; posed copies (the
+// metaball mesher of solver/shape/surface_mesh.hpp, the one that scenes, imaging and vis use).
 #include <gtest/gtest.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
-#include "solver/dem/mass_properties.hpp"
-#include "solver/imaging/mesh_io.hpp"
-#include "solver/imaging/metaball_surface.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {
 namespace {
@@ -58,7 +57,7 @@ TEST(MetaballSurface, AsymmetricShapeMatchesMassProperties) {
   EXPECT_GT(max_misfit(metaball_surface_mesh(m, {96, false})), 1e-3);
 }
 
-TEST(MetaballSurface, PosedMeshAndVtpRoundTrip) {
+TEST(MetaballSurface, PosedMeshMovesPointsAndKeepsVolume) {
   const Metaball m({Vec3(0, 0, 0), Vec3(1.0, 0, 0)}, {0.5, 0.5});
   const auto mesh = metaball_surface_mesh(m, {32, true});
   Pose pose;
@@ -70,12 +69,6 @@ TEST(MetaballSurface, PosedMeshAndVtpRoundTrip) {
   moved->GetPoints()->GetPoint(7, b);
   EXPECT_LE((pose.to_world(Vec3(a[0], a[1], a[2])) - Vec3(b[0], b[1], b[2])).norm(), 1e-6);
   EXPECT_NEAR(mesh_volume(moved), mesh_volume(mesh), 1e-6 * mesh_volume(mesh));
-  const std::string path = ::testing::TempDir() + "/metaball_surface_test.vtp";
-  write_surface_mesh(path, moved);
-  const auto back = read_surface_mesh(path);
-  EXPECT_EQ(back->GetNumberOfPolys(), moved->GetNumberOfPolys());
-  EXPECT_NEAR(mesh_volume(back), mesh_volume(moved), 1e-6);
-  std::remove(path.c_str());
 }
 
 }  // namespace

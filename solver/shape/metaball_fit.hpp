@@ -8,7 +8,7 @@
 // refreshed every iteration (IRLS), or over k_i alone by non-negative least squares.
 #include <vector>
 
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi {
 

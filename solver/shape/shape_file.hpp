@@ -8,7 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi {
 

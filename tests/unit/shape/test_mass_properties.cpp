@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "solver/dem/mass_properties.hpp"
+#include "solver/shape/mass_properties.hpp"
 
 namespace rwmi {
 namespace {

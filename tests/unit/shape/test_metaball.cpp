@@ -6,8 +6,8 @@
 #include <random>
 
 #include "solver/common/error.hpp"
-#include "solver/dem/metaball.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/shape/metaball.hpp"
+#include "solver/common/pose.hpp"
 
 namespace rwmi {
 namespace {

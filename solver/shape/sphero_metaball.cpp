@@ -1,10 +1,10 @@
-#include "solver/dem/sphero_metaball.hpp"
+#include "solver/shape/sphero_metaball.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "solver/common/error.hpp"
-#include "solver/dem/metaball_fit.hpp"
+#include "solver/shape/metaball_fit.hpp"
 
 namespace rwmi {
 

@@ -1,4 +1,4 @@
-#include "solver/dem/mass_properties.hpp"
+#include "solver/shape/mass_properties.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>

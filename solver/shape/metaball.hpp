@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "solver/common/vec.hpp"
-#include "solver/dem/pose.hpp"
+#include "solver/common/pose.hpp"
 
 namespace rwmi {
 

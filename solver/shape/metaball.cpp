@@ -1,4 +1,4 @@
-#include "solver/dem/metaball.hpp"
+#include "solver/shape/metaball.hpp"
 
 #include <algorithm>
 #include <cmath>
