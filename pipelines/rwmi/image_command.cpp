@@ -8,9 +8,9 @@
 #include <string>
 
 #include "pipelines/rwmi/commands.hpp"
-#include "solver/shape/shape_file.hpp"
 #include "solver/imaging/mesh_io.hpp"
 #include "solver/imaging/metaball_imaging.hpp"
+#include "solver/shape/shape_file.hpp"
 #include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "pipelines/rwmi/commands.hpp"
+#include "solver/imaging/shape_features.hpp"
 #include "solver/shape/mass_properties.hpp"
 #include "solver/shape/shape_file.hpp"
-#include "solver/imaging/shape_features.hpp"
 
 namespace rwmi {
 

@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/pose.hpp"
 #include "solver/dem/broad_phase.hpp"
 #include "solver/dem/contact_geometry.hpp"
 #include "solver/dem/contact_law.hpp"
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
-#include "solver/common/pose.hpp"
 #include "solver/dem/rigid_body.hpp"
 #include "solver/dem/wall.hpp"
 

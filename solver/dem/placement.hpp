@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "solver/common/vec.hpp"
 #include "solver/common/pose.hpp"
+#include "solver/common/vec.hpp"
 
 namespace rwmi::dem {
 

@@ -10,10 +10,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "solver/common/error.hpp"
+#include "solver/common/rng.hpp"
 #include "solver/shape/mass_properties.hpp"
 #include "solver/shape/metaball_fit.hpp"
 #include "solver/shape/surface_mesh.hpp"
@@ -108,199 +108,255 @@ Metaball match_volume(const Metaball& shape, double volume, double lo, double hi
   return with_factor(std::sqrt(lo * hi));
 }
 
-}  // namespace
+// The input mesh moved so that its centroid is at the origin and its volume-equivalent
+// diameter is 1, with a distance function to it (negative inside) and its bounds.
+struct NormalisedMesh {
+  std::vector<Triangle> triangles;  // outward-oriented
+  Vec3 centroid = Vec3::Zero();     // of the input mesh, in its frame
+  double volume = 0.0;              // of the input mesh
+  double diameter = 0.0;            // volume-equivalent diameter of the input mesh
+  vtkSmartPointer<vtkPolyData> poly;
+  vtkSmartPointer<vtkImplicitPolyDataDistance> distance;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // bounds of the normalised mesh
 
-ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& options) {
-  if (options.control_points < 1 || options.control_points > 400)
-    throw InputError("points", std::to_string(options.control_points), "1 to 400");
-  std::vector<Triangle> tris = triangles_of(closed_mesh);
-  double volume;
-  Vec3 centroid;
-  volume_and_centroid(tris, volume, centroid);
-  if (!(std::abs(volume) > 0.0)) throw InputError("mesh", "zero volume", "a closed surface");
-  if (volume < 0.0) {  // inward-oriented input: flip
-    for (Triangle& t : tris) std::swap(t.b, t.c);
-    volume = -volume;
+  double distance_to(const Vec3& x) const {
+    double p[3] = {x.x(), x.y(), x.z()};
+    return distance->EvaluateFunction(p);
   }
-  ImagingResult result;
-  result.mesh_volume = volume;
-  const double diameter = std::cbrt(6.0 * volume / kPi);
-  result.equivalent_diameter = diameter;
-  // 1. Normalise: centroid at 0, equivalent diameter 1.
-  for (Triangle& t : tris) {
-    t.a = (t.a - centroid) / diameter;
-    t.b = (t.b - centroid) / diameter;
-    t.c = (t.c - centroid) / diameter;
+};
+
+vtkSmartPointer<vtkPolyData> polydata_of(const std::vector<Triangle>& tris) {
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  for (const Triangle& t : tris) {
+    const vtkIdType ids[3] = {pts->InsertNextPoint(t.a.data()), pts->InsertNextPoint(t.b.data()),
+                              pts->InsertNextPoint(t.c.data())};
+    cells->InsertNextCell(3, ids);
   }
-  auto normalised = vtkSmartPointer<vtkPolyData>::New();
-  {
-    auto pts = vtkSmartPointer<vtkPoints>::New();
-    auto cells = vtkSmartPointer<vtkCellArray>::New();
-    for (const Triangle& t : tris) {
-      const vtkIdType i0 = pts->InsertNextPoint(t.a.data());
-      const vtkIdType i1 = pts->InsertNextPoint(t.b.data());
-      const vtkIdType i2 = pts->InsertNextPoint(t.c.data());
-      const vtkIdType ids[3] = {i0, i1, i2};
-      cells->InsertNextCell(3, ids);
-    }
-    normalised->SetPoints(pts);
-    normalised->SetPolys(cells);
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(pts);
+  poly->SetPolys(cells);
+  return poly;
+}
+
+// Step 1 (normalisation): outward orientation, centroid to 0, equivalent diameter to 1.
+NormalisedMesh normalise_mesh(vtkPolyData* closed_mesh) {
+  NormalisedMesh m;
+  m.triangles = triangles_of(closed_mesh);
+  volume_and_centroid(m.triangles, m.volume, m.centroid);
+  if (!(std::abs(m.volume) > 0.0)) throw InputError("mesh", "zero volume", "a closed surface");
+  if (m.volume < 0.0) {  // inward-oriented input: flip
+    for (Triangle& t : m.triangles) std::swap(t.b, t.c);
+    m.volume = -m.volume;
   }
-  auto distance = vtkSmartPointer<vtkImplicitPolyDataDistance>::New();
-  distance->SetInput(normalised);  // negative inside
-  // Area-uniform surface samples.
-  std::mt19937_64 gen(options.seed);
+  m.diameter = std::cbrt(6.0 * m.volume / kPi);
+  for (Triangle& t : m.triangles) {
+    t.a = (t.a - m.centroid) / m.diameter;
+    t.b = (t.b - m.centroid) / m.diameter;
+    t.c = (t.c - m.centroid) / m.diameter;
+  }
+  m.poly = polydata_of(m.triangles);
+  m.distance = vtkSmartPointer<vtkImplicitPolyDataDistance>::New();
+  m.distance->SetInput(m.poly);  // negative inside
+  double b[6];
+  m.poly->GetBounds(b);
+  m.lo = Vec3(b[0], b[2], b[4]);
+  m.hi = Vec3(b[1], b[3], b[5]);
+  return m;
+}
+
+// Area-uniform surface samples with their facet normals. Sample s draws its triangle and its
+// barycentric point from the counter RNG keyed by (seed, s), so the samples do not depend on
+// the standard library.
+void sample_mesh_surface(const std::vector<Triangle>& tris, int samples, unsigned seed,
+                         std::vector<Vec3>& points, std::vector<Vec3>& normals) {
   std::vector<double> cumulative(tris.size());
   double area = 0.0;
   for (std::size_t i = 0; i < tris.size(); ++i) {
     area += 0.5 * (tris[i].b - tris[i].a).cross(tris[i].c - tris[i].a).norm();
     cumulative[i] = area;
   }
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::vector<Vec3> surface, normals;
-  for (int s = 0; s < options.surface_samples; ++s) {
-    const double pick = u01(gen) * area;
+  for (int s = 0; s < samples; ++s) {
+    const auto w = philox_words(seed, static_cast<std::uint64_t>(s), 0);
+    const double pick = unit_closed_open(w[0]) * area;
     const std::size_t i = std::min<std::size_t>(
         std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
         tris.size() - 1);
-    double r1 = u01(gen), r2 = u01(gen);
-    if (r1 + r2 > 1.0) r1 = 1.0 - r1, r2 = 1.0 - r2;
-    surface.push_back(tris[i].a + r1 * (tris[i].b - tris[i].a) + r2 * (tris[i].c - tris[i].a));
-    normals.push_back((tris[i].b - tris[i].a).cross(tris[i].c - tris[i].a).normalized());
+    double r1 = unit_closed_open(w[1]), r2 = unit_closed_open(w[2]);
+    if (r1 + r2 > 1.0) r1 = 1.0 - r1, r2 = 1.0 - r2;  // fold into the triangle
+    const Triangle& t = tris[i];
+    points.push_back(t.a + r1 * (t.b - t.a) + r2 * (t.c - t.a));
+    normals.push_back((t.b - t.a).cross(t.c - t.a).normalized());
   }
-  // Interior samples on a grid, with their inscribed-sphere radius.
-  double b[6];
-  normalised->GetBounds(b);
-  const double h = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]}) / options.interior_grid;
+}
+
+// Interior samples: centres of a grid of `cells` cells across the longest side that lie
+// deeper than half a cell inside the mesh.
+std::vector<Vec3> interior_grid_points(const NormalisedMesh& mesh, int cells) {
+  const double h = (mesh.hi - mesh.lo).maxCoeff() / cells;
   std::vector<Vec3> interior;
-  for (double z = b[4] + 0.5 * h; z < b[5]; z += h)
-    for (double y = b[2] + 0.5 * h; y < b[3]; y += h)
-      for (double x = b[0] + 0.5 * h; x < b[1]; x += h) {
-        double p[3] = {x, y, z};
-        if (distance->EvaluateFunction(p) < -0.5 * h) interior.emplace_back(x, y, z);
-      }
-  if (static_cast<int>(interior.size()) < options.control_points)
-    throw InputError("points", std::to_string(options.control_points),
-                     "at most " + std::to_string(interior.size()) + " for this mesh resolution");
-  // 2. Sphere clustering: cluster means, k = (inscribed radius)².
-  const std::vector<Vec3> centres = kmeans(interior, options.control_points, 25);
+  for (double z = mesh.lo.z() + 0.5 * h; z < mesh.hi.z(); z += h)
+    for (double y = mesh.lo.y() + 0.5 * h; y < mesh.hi.y(); y += h)
+      for (double x = mesh.lo.x() + 0.5 * h; x < mesh.hi.x(); x += h)
+        if (mesh.distance_to(Vec3(x, y, z)) < -0.5 * h) interior.emplace_back(x, y, z);
+  return interior;
+}
+
+// Step 2 (principal contour by sphere clustering): k-means of the interior points; each
+// cluster mean becomes a control point with k = (inscribed radius)², then all weights shrink
+// by one factor so that the overlapping balls have the mesh's volume (π/6 at D_eq = 1).
+Metaball sphere_clustering(const NormalisedMesh& mesh, const std::vector<Vec3>& interior,
+                           int control_points) {
   std::vector<Vec3> cps;
   std::vector<double> ks;
-  for (const Vec3& c : centres) {
-    double p[3] = {c.x(), c.y(), c.z()};
-    const double r = -distance->EvaluateFunction(p);
+  for (const Vec3& c : kmeans(interior, control_points, 25)) {
+    const double r = -mesh.distance_to(c);
     if (r > 0.0) cps.push_back(c), ks.push_back(r * r);
   }
   if (cps.empty()) cps.push_back(Vec3::Zero()), ks.push_back(0.25);
-  Metaball shape(cps, ks);
-  // 3. Refinement: weights (NNLS), then positions and weights (LM).
-  // Overlapping balls add up: shrink all weights by one factor so the volume matches (π/6).
-  shape = match_volume(shape, kPi / 6.0, 1e-3, 1.0);
-  FitOptions fit;
-  fit.max_iterations = options.iterations;
-  // Constraints: the interior grid must stay inside (no voids); grid points (spacing 5% of
-  // D_eq) of a box 60% larger than the mesh's that are farther than 2% of D_eq from it must
-  // stay outside.
+  return match_volume(Metaball(cps, ks), kPi / 6.0, 1e-3, 1.0);
+}
+
+// Constraints of the refinement: the interior grid must stay inside (no voids); points 3% of
+// D_eq off the surface on either side (where the mesh is thicker than 2%) and grid points
+// (spacing 5% of D_eq) of a box 60% larger than the mesh's that are farther than 2% of D_eq
+// from it must stay on their side.
+void add_fit_constraints(const NormalisedMesh& mesh, const std::vector<Vec3>& interior,
+                         const std::vector<Vec3>& surface, const std::vector<Vec3>& normals,
+                         FitOptions& fit) {
   fit.inside_points = interior;
-  // ... and points 3% of D_eq off the surface on either side (where the mesh is thicker).
   for (std::size_t p = 0; p < surface.size(); p += 2) {
     for (double off : {0.03, -0.03}) {
       const Vec3 x = surface[p] + off * normals[p];
-      double q[3] = {x.x(), x.y(), x.z()};
-      const double d = distance->EvaluateFunction(q);
+      const double d = mesh.distance_to(x);
       if (off > 0 && d > 0.02) fit.outside_points.push_back(x);
       if (off < 0 && d < -0.02) fit.inside_points.push_back(x);
     }
   }
-  {
-    const Vec3 lo(b[0], b[2], b[4]), hi(b[1], b[3], b[5]);
-    const Vec3 c = 0.5 * (lo + hi), half = 0.8 * (hi - lo);
-    const double spacing = 0.05;
-    const int ni = static_cast<int>(2 * half.x() / spacing),
-              nj = static_cast<int>(2 * half.y() / spacing),
-              nk = static_cast<int>(2 * half.z() / spacing);
-    for (int k = 0; k <= nk; ++k)
-      for (int j = 0; j <= nj; ++j)
-        for (int i = 0; i <= ni; ++i) {
-          const Vec3 x = c - half + spacing * Vec3(i, j, k);
-          double p[3] = {x.x(), x.y(), x.z()};
-          if (distance->EvaluateFunction(p) > 0.02) fit.outside_points.push_back(x);
-        }
-  }
-  fit_metaball(shape, surface, fit);
-  // Detached islands: a control point whose straight path to its nearest neighbour leaves the
-  // solid carries a separate blob; drop such points and refit briefly.
-  {
-    std::vector<Vec3> keep_c;
-    std::vector<double> keep_k;
-    for (std::size_t i = 0; i < shape.size(); ++i) {
-      std::size_t nearest = i;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < shape.size(); ++j)
-        if (j != i && (shape.centre(j) - shape.centre(i)).norm() < best)
-          best = (shape.centre(j) - shape.centre(i)).norm(), nearest = j;
-      bool connected = true;
-      for (int q = 1; q < 20 && nearest != i; ++q)
-        connected =
-            connected &&
-            shape.inside(shape.centre(i) + (q / 20.0) * (shape.centre(nearest) - shape.centre(i)));
-      if (connected) keep_c.push_back(shape.centre(i)), keep_k.push_back(shape.weight(i));
-    }
-    if (!keep_c.empty() && keep_c.size() < shape.size()) {
-      shape = Metaball(keep_c, keep_k);
-      fit.max_iterations = 20;
-      fit_metaball(shape, surface, fit);
-    }
-  }
-  // Pruning: a control point whose removal does not worsen the two-way mean surface distance
-  // (on a 500-sample subset, by more than 0.5%) carries a blob, a void or nothing; drop it.
-  {
-    auto two_way_mean = [&](const Metaball& m) {
-      double sum = 0.0;
-      std::size_t count = 0;
-      for (std::size_t p = 0; p < surface.size(); p += 3)
-        sum += std::abs(signed_distance(m, surface[p])), ++count;
-      for (const SurfaceSample& s : sample_surface(m, 500)) {
-        double q[3] = {s.point.x(), s.point.y(), s.point.z()};
-        sum += std::abs(distance->EvaluateFunction(q)), ++count;
+  const Vec3 c = 0.5 * (mesh.lo + mesh.hi), half = 0.8 * (mesh.hi - mesh.lo);
+  const double spacing = 0.05;
+  const int ni = static_cast<int>(2 * half.x() / spacing),
+            nj = static_cast<int>(2 * half.y() / spacing),
+            nk = static_cast<int>(2 * half.z() / spacing);
+  for (int k = 0; k <= nk; ++k)
+    for (int j = 0; j <= nj; ++j)
+      for (int i = 0; i <= ni; ++i) {
+        const Vec3 x = c - half + spacing * Vec3(i, j, k);
+        if (mesh.distance_to(x) > 0.02) fit.outside_points.push_back(x);
       }
-      return sum / count;
-    };
-    double current = two_way_mean(shape);
-    for (std::size_t i = shape.size(); i-- > 0 && shape.size() > 1;) {
-      std::vector<Vec3> c = shape.centres();
-      std::vector<double> k = shape.weights();
-      c.erase(c.begin() + static_cast<long>(i));
-      k.erase(k.begin() + static_cast<long>(i));
-      const Metaball candidate(c, k);
-      const double e = two_way_mean(candidate);
-      if (e <= 1.005 * current) shape = candidate, current = std::min(current, e);
-    }
+}
+
+// True when the straight path from control point i to its nearest neighbour stays inside.
+bool connected_to_nearest(const Metaball& shape, std::size_t i) {
+  std::size_t nearest = i;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < shape.size(); ++j)
+    if (j != i && (shape.centre(j) - shape.centre(i)).norm() < best)
+      best = (shape.centre(j) - shape.centre(i)).norm(), nearest = j;
+  bool connected = true;
+  for (int q = 1; q < 20 && nearest != i; ++q)
+    connected = connected && shape.inside(shape.centre(i) +
+                                          (q / 20.0) * (shape.centre(nearest) - shape.centre(i)));
+  return connected;
+}
+
+// Detached islands: a control point whose straight path to its nearest neighbour leaves the
+// solid carries a separate blob; drop such points and refit briefly.
+void drop_detached_points(Metaball& shape, const std::vector<Vec3>& surface,
+                          const FitOptions& fit) {
+  std::vector<Vec3> keep_c;
+  std::vector<double> keep_k;
+  for (std::size_t i = 0; i < shape.size(); ++i)
+    if (connected_to_nearest(shape, i))
+      keep_c.push_back(shape.centre(i)), keep_k.push_back(shape.weight(i));
+  if (keep_c.empty() || keep_c.size() == shape.size()) return;
+  shape = Metaball(keep_c, keep_k);
+  FitOptions brief = fit;
+  brief.max_iterations = 20;
+  fit_metaball(shape, surface, brief);
+}
+
+// Mean |distance| between the shape and the mesh, both ways, on a subset (every third mesh
+// sample, 500 directions on the shape).
+double two_way_mean_distance(const Metaball& shape, const NormalisedMesh& mesh,
+                             const std::vector<Vec3>& surface) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t p = 0; p < surface.size(); p += 3)
+    sum += std::abs(signed_distance(shape, surface[p])), ++count;
+  for (const SurfaceSample& s : sample_surface(shape, 500))
+    sum += std::abs(mesh.distance_to(s.point)), ++count;
+  return sum / count;
+}
+
+// Pruning: a control point whose removal does not worsen the two-way mean surface distance
+// (by more than 0.5%) carries a blob, a void or nothing; drop it.
+void prune_redundant_points(Metaball& shape, const NormalisedMesh& mesh,
+                            const std::vector<Vec3>& surface) {
+  double current = two_way_mean_distance(shape, mesh, surface);
+  for (std::size_t i = shape.size(); i-- > 0 && shape.size() > 1;) {
+    std::vector<Vec3> c = shape.centres();
+    std::vector<double> k = shape.weights();
+    c.erase(c.begin() + static_cast<long>(i));
+    k.erase(k.begin() + static_cast<long>(i));
+    const Metaball candidate(c, k);
+    const double e = two_way_mean_distance(candidate, mesh, surface);
+    if (e <= 1.005 * current) shape = candidate, current = std::min(current, e);
   }
-  // Final volume correction: one common weight factor in [1/2, 2]. Dropping detached points
-  // can remove a sizeable part of the volume with few control points (8 points on the bunny
-  // lost 8.6% when the factor was limited to ±20%); the factor only scales the fitted shape.
-  shape = match_volume(shape, kPi / 6.0, 0.5, 2.0);
-  // Errors, both ways, in units of the equivalent diameter (= 1 here).
+}
+
+// Mean and max |distance| both ways (mesh samples to the shape, shape samples to the mesh), in
+// units of the equivalent diameter (= 1 here).
+void measure_errors(const Metaball& shape, const NormalisedMesh& mesh,
+                    const std::vector<Vec3>& surface, int shape_samples, ImagingResult& result) {
   double sum = 0.0, max = 0.0;
   std::size_t count = 0;
-  for (const Vec3& s : surface) {
-    const double d = std::abs(signed_distance(shape, s));
-    sum += d, max = std::max(max, d), ++count;
-  }
-  for (const SurfaceSample& s : sample_surface(shape, options.surface_samples)) {
-    double p[3] = {s.point.x(), s.point.y(), s.point.z()};
-    const double d = std::abs(distance->EvaluateFunction(p));
-    sum += d, max = std::max(max, d), ++count;
-  }
+  auto add = [&](double d) { sum += d, max = std::max(max, d), ++count; };
+  for (const Vec3& s : surface) add(std::abs(signed_distance(shape, s)));
+  for (const SurfaceSample& s : sample_surface(shape, shape_samples))
+    add(std::abs(mesh.distance_to(s.point)));
   result.mean_distance = sum / count;
   result.max_distance = max;
-  // Back to the mesh's frame and unit.
-  std::vector<Vec3> out_c = shape.centres();
-  std::vector<double> out_k = shape.weights();
-  for (Vec3& c : out_c) c = centroid + diameter * c;
-  for (double& k : out_k) k *= diameter * diameter;
-  result.shape = Metaball(out_c, out_k);
+}
+
+// The normalised shape back in the mesh's frame and length unit.
+Metaball to_mesh_frame(const Metaball& shape, const NormalisedMesh& mesh) {
+  std::vector<Vec3> c = shape.centres();
+  std::vector<double> k = shape.weights();
+  for (Vec3& x : c) x = mesh.centroid + mesh.diameter * x;
+  for (double& w : k) w *= mesh.diameter * mesh.diameter;
+  return Metaball(c, k);
+}
+
+}  // namespace
+
+ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& options) {
+  if (options.control_points < 1 || options.control_points > 400)
+    throw InputError("points", std::to_string(options.control_points), "1 to 400");
+  const NormalisedMesh mesh = normalise_mesh(closed_mesh);
+  std::vector<Vec3> surface, normals;
+  sample_mesh_surface(mesh.triangles, options.surface_samples, options.seed, surface, normals);
+  const std::vector<Vec3> interior = interior_grid_points(mesh, options.interior_grid);
+  if (static_cast<int>(interior.size()) < options.control_points)
+    throw InputError("points", std::to_string(options.control_points),
+                     "at most " + std::to_string(interior.size()) + " for this mesh resolution");
+  Metaball shape = sphere_clustering(mesh, interior, options.control_points);
+  // Step 3 (refinement): positions and weights by Levenberg–Marquardt under the constraints.
+  FitOptions fit;
+  fit.max_iterations = options.iterations;
+  add_fit_constraints(mesh, interior, surface, normals, fit);
+  fit_metaball(shape, surface, fit);
+  // Step 4 (clean-up), then the final volume correction: one common weight factor in
+  // [1/2, 2]. Dropping detached points can remove a sizeable part of the volume with few
+  // control points (8 points on the bunny lost 8.6% when the factor was limited to ±20%).
+  drop_detached_points(shape, surface, fit);
+  prune_redundant_points(shape, mesh, surface);
+  shape = match_volume(shape, kPi / 6.0, 0.5, 2.0);
+  ImagingResult result;
+  result.mesh_volume = mesh.volume;
+  result.equivalent_diameter = mesh.diameter;
+  measure_errors(shape, mesh, surface, options.surface_samples, result);
+  result.shape = to_mesh_frame(shape, mesh);
   result.shape_volume = compute_mass_properties(result.shape).volume;
   return result;
 }

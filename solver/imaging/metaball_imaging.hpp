@@ -2,8 +2,10 @@
 // Metaball-Imaging (refs 26, 29; paper §2.2): control points and weights of a metaball whose
 // f = 1 surface reproduces a closed surface mesh.
 //  1. Preprocessing: the mesh is normalised (centroid to the origin, volume-equivalent
-//     diameter to 1), its surface is sampled area-uniformly (points + normals) and its interior
-//     on a regular grid (inside test by ray parity against the mesh).
+//     diameter to 1), its surface is sampled area-uniformly (points + normals; the counter
+//     RNG of solver/common/rng.hpp keyed by (seed, sample), so the samples are the same with
+//     every standard library) and its interior on a regular grid (points deeper than half a
+//     cell by the signed distance to the mesh).
 //  2. Principal contour by sphere clustering: interior points are clustered (k-means, k = N,
 //     farthest-point seeding); each cluster gives a control point at its mean and a weight
 //     from its inscribed-sphere radius r (distance to the surface), k = r² — a union of balls

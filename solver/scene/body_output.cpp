@@ -3,8 +3,8 @@
 #include <vtkCellArray.h>
 #include <vtkPolyData.h>
 
-#include "solver/shape/surface_mesh.hpp"
 #include "solver/scene/scene_output.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace rwmi::scene {
 

@@ -5,13 +5,13 @@
 
 #include "solver/common/error.hpp"
 #include "solver/dem/contact_shape_metaball.hpp"
-#include "solver/shape/mass_properties.hpp"
 #include "solver/dem/placement.hpp"
 #include "solver/dem/shape_bounds.hpp"
-#include "solver/shape/shape_file.hpp"
 #include "solver/dem/time_step.hpp"
 #include "solver/scene/json_reader.hpp"
 #include "solver/scene/particle_system.hpp"
+#include "solver/shape/mass_properties.hpp"
+#include "solver/shape/shape_file.hpp"
 
 namespace rwmi::scene {
 

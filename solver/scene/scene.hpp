@@ -15,11 +15,11 @@
 #include "solver/dem/contact_law.hpp"
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
-#include "solver/shape/metaball.hpp"
 #include "solver/dem/wall.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_domain.hpp"
+#include "solver/shape/metaball.hpp"
 #include "vis/render_settings.hpp"
 
 namespace rwmi::scene {

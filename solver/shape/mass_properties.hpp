@@ -11,9 +11,9 @@
 // For shapes star-shaped about o the angular integrands are smooth and the quadrature
 // converges spectrally (1e-10 at the default resolution for the test shapes); rays tangent
 // to a non-star-shaped surface give an integrable kink and ~1e-5 relative error.
+#include "solver/common/pose.hpp"
 #include "solver/common/vec.hpp"
 #include "solver/shape/metaball.hpp"
-#include "solver/common/pose.hpp"
 
 namespace rwmi {
 

@@ -14,8 +14,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "solver/common/vec.hpp"
 #include "solver/common/pose.hpp"
+#include "solver/common/vec.hpp"
 
 namespace rwmi {
 

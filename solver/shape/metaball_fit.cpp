@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "solver/common/parallel.hpp"
 
@@ -72,6 +73,123 @@ Metaball from_parameters(const Eigen::VectorXd& p, std::size_t n, const Metaball
   return Metaball(c, k);
 }
 
+// Parameter vector θ: (x_i, log k_i) per control point, or log k_i alone.
+Eigen::VectorXd parameters_of(const Metaball& shape, bool positions) {
+  const std::size_t n = shape.size();
+  Eigen::VectorXd p(static_cast<Eigen::Index>(positions ? 4 * n : n));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (positions) {
+      p.segment<3>(4 * i) = shape.centre(i);
+      p[4 * i + 3] = std::log(shape.weight(i));
+    } else {
+      p[i] = std::log(shape.weight(i));
+    }
+  }
+  return p;
+}
+
+FitRows rows_of(const std::vector<Vec3>& targets, const FitOptions& options) {
+  FitRows rows;
+  rows.points = targets;
+  rows.side.assign(targets.size(), 0);
+  for (const Vec3& x : options.inside_points) rows.points.push_back(x), rows.side.push_back(1);
+  for (const Vec3& x : options.outside_points) rows.points.push_back(x), rows.side.push_back(-1);
+  return rows;
+}
+
+// Active rows only (inactive one-sided constraints have zero residual and gradient).
+std::vector<Eigen::Index> active_rows(const FitCost& cost, const FitRows& rows) {
+  std::vector<Eigen::Index> active;
+  for (Eigen::Index j = 0; j < cost.r.size(); ++j)
+    if (rows.side[j] == 0 || cost.r[j] != 0.0) active.push_back(j);
+  return active;
+}
+
+// Jacobian of r_j with the scale 1/|∇g| frozen: ∂r/∂θ = −½ f^{-3/2} ∂f/∂θ × scale, with
+// ∂f/∂x_i = 2k d/r⁴ and ∂f/∂log k_i = k/r².
+Eigen::MatrixXd residual_jacobian(const Metaball& shape, const FitRows& rows,
+                                  const std::vector<Eigen::Index>& active, bool positions) {
+  const std::size_t n = shape.size();
+  const Eigen::Index m = static_cast<Eigen::Index>(active.size());
+  Eigen::MatrixXd jac(m, static_cast<Eigen::Index>(positions ? 4 * n : n));
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Vec3& t = rows.points[active[j]];
+    const ValueGradient vg = shape.value_gradient(t);
+    const double inv_g = -0.5 / (vg.value * std::sqrt(vg.value)) * residual_scale(vg);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 d = t - shape.centre(i);
+      const double inv_r2 = 1.0 / d.squaredNorm();
+      const double term = shape.weight(i) * inv_r2;
+      if (positions) {
+        jac.block<1, 3>(j, 4 * i) = (2.0 * term * inv_r2 * inv_g) * d.transpose();
+        jac(j, 4 * i + 3) = term * inv_g;
+      } else {
+        jac(j, i) = term * inv_g;
+      }
+    }
+  }
+  return jac;
+}
+
+// Trust region: no control point moves more than 0.1 × (√k_0 + bounding radius), no weight
+// changes by more than a factor e per iteration.
+void limit_step(Eigen::VectorXd& step, const Metaball& shape, bool positions) {
+  const double scale = std::sqrt(shape.weights()[0]) + shape.bounding_radius();
+  for (std::size_t i = 0; i < shape.size() && positions; ++i) {
+    const double len = step.segment<3>(4 * i).norm();
+    if (len > 0.1 * scale) step.segment<3>(4 * i) *= 0.1 * scale / len;
+  }
+  for (Eigen::Index q = positions ? 3 : 0; q < step.size(); q += positions ? 4 : 1)
+    step[q] = std::clamp(step[q], -1.0, 1.0);
+}
+
+// The state of the Levenberg–Marquardt iteration.
+struct LmState {
+  Eigen::VectorXd p;  // θ of `shape`
+  Metaball shape;
+  FitCost cost;
+  double lambda = 1e-3;
+};
+
+enum class LmStep { kImproved, kConverged, kStuck };
+
+// One Levenberg–Marquardt iteration: up to 12 damping factors λ (×4 on failure, ÷3 on
+// success) until the cost decreases; kConverged when it decreased by less than
+// stop_relative_decrease, kStuck when no λ decreased it.
+LmStep levenberg_marquardt_step(LmState& s, const FitRows& rows, bool positions,
+                                double stop_relative_decrease) {
+  const std::vector<Eigen::Index> active = active_rows(s.cost, rows);
+  Eigen::VectorXd r_active(static_cast<Eigen::Index>(active.size()));
+  for (Eigen::Index a = 0; a < r_active.size(); ++a) r_active[a] = s.cost.r[active[a]];
+  const Eigen::MatrixXd jac = residual_jacobian(s.shape, rows, active, positions);
+  const Eigen::MatrixXd jtj = jac.transpose() * jac;
+  const Eigen::VectorXd jtr = jac.transpose() * r_active;
+  for (int tries = 0; tries < 12; ++tries) {
+    Eigen::MatrixXd a = jtj;
+    a.diagonal() += s.lambda * (jtj.diagonal().array() + 1e-12).matrix();
+    Eigen::VectorXd step = a.ldlt().solve(-jtr);
+    limit_step(step, s.shape, positions);
+    const Eigen::VectorXd trial_p = s.p + step;
+    if (!trial_p.allFinite()) {
+      s.lambda *= 4.0;
+      continue;
+    }
+    Metaball trial = from_parameters(trial_p, s.shape.size(), s.shape, positions);
+    FitCost c = cost_of(trial, rows);
+    if (!(c.cost < s.cost.cost)) {
+      s.lambda *= 4.0;
+      continue;
+    }
+    const double decrease = (s.cost.cost - c.cost) / std::max(s.cost.cost, 1e-300);
+    s.p = trial_p;
+    s.shape = std::move(trial);
+    s.cost = std::move(c);
+    s.lambda = std::max(s.lambda / 3.0, 1e-9);
+    return decrease < stop_relative_decrease ? LmStep::kConverged : LmStep::kImproved;
+  }
+  return LmStep::kStuck;
+}
+
 }  // namespace
 
 std::vector<SurfaceSample> sample_surface(const Metaball& shape, int directions,
@@ -119,94 +237,20 @@ double signed_distance(const Metaball& shape, const Vec3& x, int iterations) {
 
 FitReport fit_metaball(Metaball& shape, const std::vector<Vec3>& targets,
                        const FitOptions& options) {
-  const std::size_t n = shape.size();
-  const bool pos = options.fit_positions;
-  const Eigen::Index np = static_cast<Eigen::Index>(pos ? 4 * n : n);
-  Eigen::VectorXd p(np);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (pos) {
-      p.segment<3>(4 * i) = shape.centre(i);
-      p[4 * i + 3] = std::log(shape.weight(i));
-    } else {
-      p[i] = std::log(shape.weight(i));
-    }
-  }
-  FitRows rows;
-  rows.points = targets;
-  rows.side.assign(targets.size(), 0);
-  for (const Vec3& x : options.inside_points) rows.points.push_back(x), rows.side.push_back(1);
-  for (const Vec3& x : options.outside_points) rows.points.push_back(x), rows.side.push_back(-1);
-  FitCost current = cost_of(shape, rows);
-  double lambda = 1e-3;
+  const bool positions = options.fit_positions;
+  const FitRows rows = rows_of(targets, options);
+  LmState s{parameters_of(shape, positions), shape, cost_of(shape, rows)};
   FitReport report;
   for (int it = 0; it < options.max_iterations; ++it) {
     report.iterations = it + 1;
-    // Active rows only (inactive one-sided constraints have zero residual and gradient).
-    std::vector<Eigen::Index> active;
-    for (Eigen::Index j = 0; j < current.r.size(); ++j)
-      if (rows.side[j] == 0 || current.r[j] != 0.0) active.push_back(j);
-    const Eigen::Index m = static_cast<Eigen::Index>(active.size());
-    Eigen::VectorXd r_active(m);
-    for (Eigen::Index a = 0; a < m; ++a) r_active[a] = current.r[active[a]];
-    // Jacobian of r_j with the scale 1/|∇g| frozen: ∂r/∂θ = −½ f^{-3/2} ∂f/∂θ × scale, with
-    // ∂f/∂x_i = 2k d/r⁴ and ∂f/∂log k_i = k/r².
-    Eigen::MatrixXd jac(m, np);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      const Vec3& t = rows.points[active[j]];
-      const ValueGradient vg = shape.value_gradient(t);
-      const double inv_g = -0.5 / (vg.value * std::sqrt(vg.value)) * residual_scale(vg);
-      for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 d = t - shape.centre(i);
-        const double inv_r2 = 1.0 / d.squaredNorm();
-        const double term = shape.weight(i) * inv_r2;
-        if (pos) {
-          jac.block<1, 3>(j, 4 * i) = (2.0 * term * inv_r2 * inv_g) * d.transpose();
-          jac(j, 4 * i + 3) = term * inv_g;
-        } else {
-          jac(j, i) = term * inv_g;
-        }
-      }
-    }
-    const Eigen::MatrixXd jtj = jac.transpose() * jac;
-    const Eigen::VectorXd jtr = jac.transpose() * r_active;
-    bool improved = false;
-    for (int tries = 0; tries < 12 && !improved; ++tries) {
-      Eigen::MatrixXd a = jtj;
-      a.diagonal() += lambda * (jtj.diagonal().array() + 1e-12).matrix();
-      Eigen::VectorXd step = a.ldlt().solve(-jtr);
-      // Trust region: no control point moves more than max_move, no weight changes by more
-      // than a factor e per iteration.
-      const double scale = std::sqrt(shape.weights()[0]) + shape.bounding_radius();
-      for (std::size_t i = 0; i < n && pos; ++i) {
-        const double len = step.segment<3>(4 * i).norm();
-        if (len > 0.1 * scale) step.segment<3>(4 * i) *= 0.1 * scale / len;
-      }
-      for (Eigen::Index q = pos ? 3 : 0; q < np; q += pos ? 4 : 1)
-        step[q] = std::clamp(step[q], -1.0, 1.0);
-      const Eigen::VectorXd trial_p = p + step;
-      if (!trial_p.allFinite()) {
-        lambda *= 4.0;
-        continue;
-      }
-      const Metaball trial = from_parameters(trial_p, n, shape, pos);
-      const FitCost c = cost_of(trial, rows);
-      if (c.cost < current.cost) {
-        const double decrease = (current.cost - c.cost) / std::max(current.cost, 1e-300);
-        p = trial_p;
-        shape = trial;
-        current = c;
-        lambda = std::max(lambda / 3.0, 1e-9);
-        improved = true;
-        if (decrease < options.stop_relative_decrease) it = options.max_iterations;
-      } else {
-        lambda *= 4.0;
-      }
-    }
-    if (!improved) break;
+    const LmStep step =
+        levenberg_marquardt_step(s, rows, positions, options.stop_relative_decrease);
+    if (step != LmStep::kImproved) break;
   }
+  shape = s.shape;
   const Eigen::Index nt = static_cast<Eigen::Index>(targets.size());
-  report.rms = std::sqrt(current.r.head(nt).squaredNorm() / std::max<Eigen::Index>(nt, 1));
-  report.max_abs = nt > 0 ? current.r.head(nt).cwiseAbs().maxCoeff() : 0.0;
+  report.rms = std::sqrt(s.cost.r.head(nt).squaredNorm() / std::max<Eigen::Index>(nt, 1));
+  report.max_abs = nt > 0 ? s.cost.r.head(nt).cwiseAbs().maxCoeff() : 0.0;
   return report;
 }
 

@@ -13,8 +13,8 @@
 
 #include <string>
 
-#include "solver/shape/metaball.hpp"
 #include "solver/common/pose.hpp"
+#include "solver/shape/metaball.hpp"
 
 class vtkPolyData;
 

@@ -25,8 +25,8 @@ void snapshot_frame(benchmark::State& state, int n, bool write_png, int threads)
   settings.solute_points = 20000;
   const std::string out = (std::filesystem::temp_directory_path() / "rwmi_bench_vis").string();
   vis::SnapshotRenderer renderer(settings, grid, out);
-  renderer.add_body(renderer.add_shape(
-      metaball_surface_mesh(Metaball({{-0.01, 0, 0}, {0.01, 0, 0.005}}, {1e-4, 8e-5}), {40, true})));
+  renderer.add_body(renderer.add_shape(metaball_surface_mesh(
+      Metaball({{-0.01, 0, 0}, {0.01, 0, 0.005}}, {1e-4, 8e-5}), {40, true})));
 
   std::vector<double> c(grid.node_count());
   std::vector<double> x(200000), y(x.size()), z(x.size());

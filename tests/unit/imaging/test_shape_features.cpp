@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <string>
 
+#include "solver/imaging/shape_features.hpp"
 #include "solver/shape/mass_properties.hpp"
 #include "solver/shape/shape_file.hpp"
-#include "solver/imaging/shape_features.hpp"
 
 namespace rwmi {
 namespace {

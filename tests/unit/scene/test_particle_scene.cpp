@@ -8,12 +8,12 @@
 #include <random>
 
 #include "solver/common/error.hpp"
-#include "solver/shape/metaball.hpp"
 #include "solver/dem/shape_bounds.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_parser.hpp"
-#include "tests/unit/scene/scene_test_helpers.hpp"
 #include "solver/scene/simulation.hpp"
+#include "solver/shape/metaball.hpp"
+#include "tests/unit/scene/scene_test_helpers.hpp"
 
 using namespace rwmi;
 using namespace rwmi::scene;
@@ -47,8 +47,6 @@ json particle_scene() {
                    {{"name", "A"}, {"file", shape_file("A")}, {"equivalent_radius", 0.004}}});
   return s;
 }
-
-
 
 }  // namespace
 

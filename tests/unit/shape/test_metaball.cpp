@@ -6,8 +6,8 @@
 #include <random>
 
 #include "solver/common/error.hpp"
-#include "solver/shape/metaball.hpp"
 #include "solver/common/pose.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi {
 namespace {

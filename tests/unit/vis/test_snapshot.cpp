@@ -97,8 +97,8 @@ TEST(Snapshot, BodyPoseMovesAndRotatesTheMesh) {
   s.camera.preset = vis::CameraPreset::kFront;
   vis::SnapshotRenderer r(s, g, "unused");
   // An elongated two-ball particle along its body x axis.
-  const int shape =
-      r.add_shape(metaball_surface_mesh(Metaball({{-0.0012, 0, 0}, {0.0012, 0, 0}}, {6e-7, 6e-7}), {32, true}));
+  const int shape = r.add_shape(
+      metaball_surface_mesh(Metaball({{-0.0012, 0, 0}, {0.0012, 0, 0}}, {6e-7, 6e-7}), {32, true}));
   r.add_body(shape);
   vis::Frame f;
   f.body_poses = {{Vec3(0.005, 0.005, 0.004), Eigen::Quaterniond::Identity()}};

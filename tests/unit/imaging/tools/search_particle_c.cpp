@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "solver/imaging/shape_features.hpp"
 #include "solver/shape/mass_properties.hpp"
 #include "solver/shape/shape_file.hpp"
-#include "solver/imaging/shape_features.hpp"
 
 namespace {
 
