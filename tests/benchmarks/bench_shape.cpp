@@ -1,12 +1,15 @@
 // Metaball kernels: f and ∇f of a 40-point metaball (vectorised SoA loop vs the scalar
-// reference) and a segment–surface crossing (Algorithm 1 bisection and safeguarded Newton).
+// reference), a segment–surface crossing (Algorithm 1 bisection and safeguarded Newton), and
+// the surface mesher (solver/shape/surface_mesh.hpp, once per shape in a run).
 #include <benchmark/benchmark.h>
+#include <vtkPolyData.h>
 
 #include <random>
 #include <vector>
 
 #include "solver/common/parallel.hpp"
 #include "solver/shape/metaball.hpp"
+#include "solver/shape/surface_mesh.hpp"
 
 namespace {
 
@@ -84,10 +87,31 @@ void crossing_benchmark(benchmark::State& state) {
       static_cast<double>(count) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// One surface mesh of the 40-point shape: sampling f on the grid, flying edges, projection of
+// every vertex onto f = 1, analytic normals.
+template <int Threads>
+void mesh_benchmark(benchmark::State& state) {
+  rwmi::set_thread_count(Threads);
+  const Metaball m = forty_points();
+  const rwmi::SurfaceMeshOptions options{64, true};
+  long triangles = 0;
+  for (auto _ : state) {
+    const auto mesh = rwmi::metaball_surface_mesh(m, options);
+    triangles = mesh->GetNumberOfPolys();
+    benchmark::DoNotOptimize(triangles);
+  }
+  state.counters["ms_per_mesh [ms]"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+
 BENCHMARK(eval_benchmark<0>)->Name("shape_eval/value_gradient_40pt/threads:1");
 BENCHMARK(eval_benchmark<1>)->Name("shape_eval/value_gradient_40pt_reference/threads:1");
 BENCHMARK(eval_benchmark<2>)->Name("shape_eval/value_40pt/threads:1");
 BENCHMARK(crossing_benchmark<false>)->Name("shape_crossing/bisection_40pt/threads:1");
 BENCHMARK(crossing_benchmark<true>)->Name("shape_crossing/newton_40pt/threads:1");
+BENCHMARK(mesh_benchmark<1>)->Name("shape_mesh/surface_mesh_40pt_64cells/threads:1");
+BENCHMARK(mesh_benchmark<2>)->Name("shape_mesh/surface_mesh_40pt_64cells/threads:2");
 
 }  // namespace
