@@ -19,10 +19,12 @@
 
 namespace rwmi {
 
-vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
-                                                   const SurfaceMeshOptions& options) {
+namespace {
+
+// f on a grid of spacing h over the AABB padded by two cells on every side (so the solid
+// stays clear of the boundary and the contour is closed).
+vtkSmartPointer<vtkImageData> sampled_values(const Metaball& shape, double h) {
   const Aabb box = shape.aabb();
-  const double h = box.extent().maxCoeff() / std::max(options.cells_per_axis, 4);
   const Vec3 lo = box.lo - Vec3::Constant(2.0 * h);
   int n[3];
   for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::ceil(box.extent()[a] / h)) + 5;
@@ -42,6 +44,10 @@ vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
     v[id] = std::min(shape.value(lo + h * Vec3(i, j, k)), 1e6);
   });
   image->GetPointData()->SetScalars(values);
+  return image;
+}
+
+vtkSmartPointer<vtkPolyData> iso_surface(vtkImageData* image) {
   auto contour = vtkSmartPointer<vtkFlyingEdges3D>::New();
   contour->SetInputData(image);
   contour->SetValue(0, 1.0);
@@ -51,6 +57,11 @@ vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
   contour->Update();
   auto mesh = vtkSmartPointer<vtkPolyData>::New();
   mesh->ShallowCopy(contour->GetOutput());
+  return mesh;
+}
+
+// Vertices onto f = 1 (when `project`) and outward normals −∇f/|∇f| at them.
+void project_and_set_normals(vtkPolyData* mesh, const Metaball& shape, double h, bool project) {
   vtkPoints* pts = mesh->GetPoints();
   auto normals = vtkSmartPointer<vtkDoubleArray>::New();
   normals->SetName("Normals");
@@ -61,7 +72,7 @@ vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
     double x[3];
     pts->GetPoint(p, x);
     Vec3 q(x[0], x[1], x[2]);
-    if (options.project_vertices) {
+    if (project) {
       // Flying-edges vertices lie within one cell of the surface: limit steps to h.
       const SurfaceProjection s = shape.project_to_surface(q, 1e-12, 50, h);
       if (s.converged && (s.point - q).norm() < 2.0 * h) q = s.point;
@@ -71,16 +82,29 @@ vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
     normals->SetTuple3(p, nrm.x(), nrm.y(), nrm.z());
   });
   mesh->GetPointData()->SetNormals(normals);
-  if (mesh_volume(mesh) < 0.0) {  // orient triangles so that their normals point outward
-    auto reverse = vtkSmartPointer<vtkReverseSense>::New();
-    reverse->SetInputData(mesh);
-    reverse->ReverseCellsOn();
-    reverse->ReverseNormalsOff();
-    reverse->Update();
-    mesh = vtkSmartPointer<vtkPolyData>::New();
-    mesh->ShallowCopy(reverse->GetOutput());
-  }
-  return mesh;
+}
+
+// The mesh with triangles reversed when they enclose a negative volume (normals kept).
+vtkSmartPointer<vtkPolyData> oriented_outward(vtkSmartPointer<vtkPolyData> mesh) {
+  if (mesh_volume(mesh) >= 0.0) return mesh;
+  auto reverse = vtkSmartPointer<vtkReverseSense>::New();
+  reverse->SetInputData(mesh);
+  reverse->ReverseCellsOn();
+  reverse->ReverseNormalsOff();
+  reverse->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(reverse->GetOutput());
+  return out;
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> metaball_surface_mesh(const Metaball& shape,
+                                                   const SurfaceMeshOptions& options) {
+  const double h = shape.aabb().extent().maxCoeff() / std::max(options.cells_per_axis, 4);
+  auto mesh = iso_surface(sampled_values(shape, h));
+  project_and_set_normals(mesh, shape, h, options.project_vertices);
+  return oriented_outward(mesh);
 }
 
 vtkSmartPointer<vtkPolyData> posed_mesh(vtkPolyData* body_mesh, const Pose& pose) {
