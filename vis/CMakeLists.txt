@@ -15,14 +15,8 @@ target_link_options(rwmi_osmesa INTERFACE
   "LINKER:--export-dynamic-symbol=glXQueryVersion"
   "LINKER:--export-dynamic-symbol=glXGetClientString")
 
-set(RWMI_VIS_SOURCES offscreen.cpp snapshot_pipeline.cpp)
-foreach(src snapshot.cpp colormap.cpp chart.cpp movie.cpp panel.cpp
-    metaball_mesh.cpp image_compare.cpp
-    snapshot_observer.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-    list(APPEND RWMI_VIS_SOURCES ${src})
-  endif()
-endforeach()
+set(RWMI_VIS_SOURCES offscreen.cpp snapshot.cpp snapshot_pipeline.cpp snapshot_observer.cpp colormap.cpp
+  chart.cpp movie.cpp panel.cpp image_compare.cpp)
 
 # OSMesa comes first so that libOSMesa precedes libGL in the executables' search order.
 rwmi_add_module(vis SOURCES ${RWMI_VIS_SOURCES}

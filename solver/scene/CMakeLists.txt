@@ -5,5 +5,5 @@ rwmi_add_module(scene
           scene_parser.cpp simulation.cpp particles_parser.cpp particle_system.cpp body_output.cpp
           render_settings.cpp stage_table.cpp run_summary.cpp observer.cpp run.cpp
           fluid_parser.cpp solute_parser.cpp
-  DEPS rwmi::common rwmi::io rwmi::rwm rwmi::lbm rwmi::dem rwmi::imaging rwmi::coupling
+  DEPS rwmi::common rwmi::io rwmi::rwm rwmi::lbm rwmi::shape_mesh rwmi::dem rwmi::coupling
        nlohmann_json::nlohmann_json)

@@ -157,10 +157,9 @@ void describe_bodies(const ParticlesConfig& p, Lines& out) {
     shapes += (shapes.empty() ? "" : ", ") + s.name + " (R_eq " + brief(s.equivalent_radius) +
               " m, " + std::to_string(s.contact.size()) + " core points, bounding radius " +
               brief(s.contact.bounding_radius) + " m)";
-  out.push_back("particles: " + std::to_string(p.bodies.size()) + " bodies, shapes " + shapes +
-                ", R_s = " + brief(p.dilation_fraction) + " R_eq, " +
-                std::to_string(p.walls.size()) + " walls, gravity " +
-                brief(p.forces.gravity.norm()) + " m/s^2");
+  out.push_back("bodies: " + std::to_string(p.bodies.size()) + ", shapes " + shapes + ", R_s = " +
+                brief(p.dilation_fraction) + " R_eq, " + std::to_string(p.walls.size()) +
+                " walls, gravity " + brief(p.forces.gravity.norm()) + " m/s^2");
   out.push_back("        DEM dt = " + brief(p.dem_dt) + " s = " + brief(p.dem_dt / p.critical_dt) +
                 " x the critical step " + brief(p.critical_dt) + " s (allowed " + brief(p.safety) +
                 "), " + std::to_string(p.sub_steps) + " sub-steps per step");

@@ -15,12 +15,12 @@
 #include "solver/dem/contact_law.hpp"
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
-#include "solver/dem/metaball.hpp"
 #include "solver/dem/wall.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/concentration.hpp"
 #include "solver/rwm/solute_domain.hpp"
 #include "solver/scene/render_settings.hpp"
+#include "solver/shape/metaball.hpp"
 
 namespace rwmi::scene {
 

@@ -1,4 +1,5 @@
 # cmake -DGRAPH=module_graph.txt -P check_module_graph.cmake
+cmake_minimum_required(VERSION 3.20)
 # Fails (non-zero exit) when the module graph breaks DESIGN.md's rules:
 #   - no solver library links a renderer: rwmi_vis, rwmi_osmesa, VTK::Rendering*, OSMesa, GL;
 #   - the physics modules lbm, dem, rwm never link each other (only coupling and scene join

@@ -246,7 +246,8 @@ TEST(RwmiCli, DefaultLikeSceneWritesSnapshotsAndMovie) {
       "--set output.render.every=25 --set output.render.size=[160,120]",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("render: 3 snapshot(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("snapshots: 3 frame(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n  render "), std::string::npos) << r.output;  // its stage row
   for (const char* f : {"frame_00000000.png", "frame_00000025.png", "frame_00000050.png"})
     EXPECT_GT(fs::file_size(dir / "result" / "snapshots" / f), 1000u) << f;
   const bool mp4 = fs::exists(dir / "result" / "movie.mp4");
@@ -268,7 +269,7 @@ TEST(RwmiCli, ParticleSceneChecksTheDemStepAndWritesSurfaces) {
   EXPECT_FALSE(fs::exists(dir / "x"));
   const Result ok = rwmi("check " + scene, dir);
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_NE(ok.output.find("particles: 500 bodies"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("bodies: 500, shapes"), std::string::npos) << ok.output;
   EXPECT_NE(ok.output.find("sub-steps per step"), std::string::npos) << ok.output;
 
   const Result r =
@@ -278,7 +279,8 @@ TEST(RwmiCli, ParticleSceneChecksTheDemStepAndWritesSurfaces) {
                "--set output.render.size=[160,120] --set output.render.movie=false",
            dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("particles (dem): 10 bodies"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bodies (dem): 10 bodies"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n  dem "), std::string::npos) << r.output;  // its stage row
   for (const char* f : {"particles.pvd", "particle_surfaces.pvd", "particles_000020.vtp",
                         "particle_surfaces_000020.vtp", "snapshots/frame_00000020.png"})
     EXPECT_GT(fs::file_size(dir / "result" / f), 200u) << f;
