@@ -5,12 +5,14 @@
 // is in the 27 cells around it. On a non-periodic axis bodies outside the domain are clamped
 // into the edge cells (still correct, since clamping never separates neighbours by more than
 // one cell); on a periodic axis the cells wrap and displacements use the minimum image.
-// Pairs come out sorted by (i, j) with i < j whatever the thread count: each block of 256
-// bodies writes its own list (j sorted) and the blocks are concatenated in order.
+// Pairs come out sorted by (i, j) with i < j whatever the thread count: each block of
+// kBodyBlock (loops.hpp) bodies writes its own list (j sorted) and the blocks are concatenated
+// in order.
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "solver/common/parallel.hpp"
 #include "solver/common/vec.hpp"
 
 namespace rwmi::dem {
@@ -45,7 +47,20 @@ class BroadPhase {
   std::array<int, 3> cells() const { return cells_; }
 
  private:
+  // Cells of at least `width` on every axis, at most ~2 per body.
+  void choose_cells(const Domain& d, double width, index_t bodies);
+  // Cell coordinates of every body and the bodies sorted by cell.
+  void sort_into_cells(const Domain& d, const std::vector<Vec3>& centres);
+  // The distinct cells around (and including) cell `home` (wrapped on periodic axes).
+  void neighbour_cells(const Domain& d, const std::array<int, 3>& home,
+                       std::vector<int>& out) const;
+  // Pairs (i, j > i) of the bodies i of block b into blocks_[b].
+  void scan_block(index_t b, const Domain& d, const std::vector<Vec3>& centres,
+                  const std::vector<double>& radii, double margin);
+
   std::array<int, 3> cells_ = {1, 1, 1};
+  Vec3 cell_width_ = Vec3::Ones();
+  std::vector<std::array<int, 3>> coords_;
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;
   std::vector<std::vector<CandidatePair>> blocks_;
 };

@@ -38,7 +38,7 @@ struct DemConfig {
   // 1e-3 of the core scale instead of the geometric default 1e-10. The warm start from the
   // previous step is off by the relative motion e ~ 1e-2 scale; one Newton step brings the
   // residual to ~e^2 ~ 1e-4, which now ends the solve (one 8x8 solve per pair and step
-  // instead of two or three: 10.9 -> 18.4 steps/s at 10^4 particles, 1 thread). The gap is
+  // instead of two or three: 10.9 -> 18.4 steps/s at 10^4 bodies, 1 thread). The gap is
   // stationary at the closest pair, so its error is second order in the point residual
   // (~1e-7 scale); the normal is off by ~1e-4 rad. Far below the 1% R_s contacts need.
   ContactSolverOptions solver = dynamics_solver_options();
@@ -66,12 +66,12 @@ class DemSystem {
  public:
   DemSystem(DemConfig config, std::vector<ContactShape> shapes);
 
-  // Adds a particle of shape `shape` and material `material` (mass and inertia from the
+  // Adds a body of shape `shape` and material `material` (mass and inertia from the
   // material density); returns its index.
-  std::size_t add_particle(int shape, int material, const Vec3& position,
-                           const Quat& orientation = Quat::Identity(),
-                           const Vec3& velocity = Vec3::Zero(),
-                           const Vec3& angular_velocity_world = Vec3::Zero());
+  std::size_t add_body(int shape, int material, const Vec3& position,
+                       const Quat& orientation = Quat::Identity(),
+                       const Vec3& velocity = Vec3::Zero(),
+                       const Vec3& angular_velocity_world = Vec3::Zero());
 
   void step();              // one DEM step of config().dt
   void advance(int steps);  // several steps
@@ -108,20 +108,47 @@ class DemSystem {
     Vec3 core_point_body = Vec3::Zero();
     bool has_guess = false;
   };
-  struct PairOutput {
-    Vec3 force = Vec3::Zero();  // on j
-    Vec3 torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+  // What one narrow-phase solve (a pair or a body against a wall) reports to ContactStats.
+  struct SolveRecord {
     ContactStatus status = ContactStatus::kFailed;
-    bool touching = false;
-    double overlap_ratio = 0.0, energy = 0.0;
     int iterations = 0;
-    bool solved = false;
+    bool solved = false;    // the narrow phase ran (not skipped by the clearance budget)
+    bool touching = false;  // overlap > 0: a force acts
+    double overlap_ratio = 0.0, energy = 0.0;
+  };
+  // Pair (i, j): the contact force on j (on i it is -force_on_j) and the torques on each.
+  struct PairOutput {
+    SolveRecord record;
+    Vec3 force_on_j = Vec3::Zero();
+    Vec3 torque_on_i = Vec3::Zero(), torque_on_j = Vec3::Zero();
+  };
+  // Body i against one wall: the force and torque on the body.
+  struct WallOutput {
+    SolveRecord record;
+    Vec3 force = Vec3::Zero();
+    Vec3 torque = Vec3::Zero();
+  };
+  // The two cores of a pair posed for the narrow phase (body j at its periodic image).
+  struct PosedPair {
+    CoreView c0, c1;
+    Vec3 xi = Vec3::Zero(), xj = Vec3::Zero();
   };
 
   void pose_cores();
   void pair_forces();
   void wall_forces();
+  // Pairs persisting from the last step keep their history (springs, warm starts).
+  void carry_pair_history();
   PairOutput solve_pair(const CandidatePair& p, PairHistory& h) const;
+  PosedPair pose_pair(const CandidatePair& p) const;
+  bool cannot_touch_yet(const CandidatePair& p, PairHistory& h) const;
+  PairGuess warm_guess(const CandidatePair& p, const PairHistory& h, const PosedPair& q) const;
+  void pair_contact_force(const CandidatePair& p, const PosedPair& q, const PairContact& c,
+                          PairHistory& h, PairOutput& out) const;
+  WallOutput solve_wall(std::size_t i, std::size_t w, const CoreView& c, WallHistory& h) const;
+  void add_stats(const SolveRecord& r);
+  void sum_pair_outputs();
+  void sum_wall_outputs();
 
   DemConfig config_;
   std::vector<ContactShape> shapes_;
@@ -141,7 +168,7 @@ class DemSystem {
   std::vector<PairHistory> history_, new_history_;
   std::vector<PairOutput> outputs_;
   std::vector<WallHistory> wall_history_;  // body-major, config_.walls.size() per body
-  std::vector<PairOutput> wall_outputs_;
+  std::vector<WallOutput> wall_outputs_;
 };
 
 }  // namespace rwmi::dem

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "solver/common/parallel.hpp"
+#include "solver/dem/loops.hpp"
 
 namespace rwmi::dem {
 

@@ -10,23 +10,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "solver/common/parallel.hpp"
 #include "solver/common/vec.hpp"
 
 namespace rwmi::dem {
-
-// Loops over bodies (or pairs): rwmi::for_each_particle for large sets, a plain loop below
-// kSerialBelow items, where a parallel region costs more than the work (the result is the same:
-// every item is processed independently).
-inline constexpr index_t kSerialBelow = 256;
-template <class Body>
-void for_each_body(index_t n, Body&& body) {
-  if (n < kSerialBelow) {
-    for (index_t i = 0; i < n; ++i) body(i);
-  } else {
-    for_each_particle(n, body);
-  }
-}
 
 using Quat = Eigen::Quaterniond;
 

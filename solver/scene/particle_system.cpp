@@ -29,7 +29,7 @@ std::unique_ptr<dem::DemSystem> make_dem_system(const Scene& scene) {
   for (const ParticleShapeConfig& s : p.shapes) shapes.push_back(s.contact);
   auto system = std::make_unique<dem::DemSystem>(dem_config(scene), std::move(shapes));
   for (const BodyConfig& b : p.bodies) {
-    const std::size_t i = system->add_particle(b.shape, b.material, b.position, b.orientation,
+    const std::size_t i = system->add_body(b.shape, b.material, b.position, b.orientation,
                                                b.velocity, b.angular_velocity);
     system->bodies().fixed[i] = b.fixed ? 1 : 0;
   }

@@ -54,7 +54,7 @@ std::unique_ptr<DemSystem> packing(int n) {
   for (int k = 0; k < n; ++k) {
     const Vec3 x((k % side + 0.5) * spacing, (k / side % side + 0.5) * spacing,
                  (k / (side * side) + 0.5) * spacing);
-    dem->add_particle(0, 0, x, Quat(g(rng), g(rng), g(rng), g(rng)).normalized());
+    dem->add_body(0, 0, x, Quat(g(rng), g(rng), g(rng), g(rng)).normalized());
   }
   dem->config().dt = 0.2 * dem->critical_time_step();
   dem->advance(3);  // warm starts and histories in place

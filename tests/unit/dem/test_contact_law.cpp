@@ -24,14 +24,14 @@ double measured_restitution_pair(double e) {
   c.materials[0].restitution = e;
   c.materials[0].friction = 0.0;
   DemSystem probe(c, {make_sphere_contact_shape(0.05)});
-  probe.add_particle(0, 0, Vec3::Zero());
+  probe.add_body(0, 0, Vec3::Zero());
   // t_c / 400 (t_c = pi sqrt(m_eff / k_n)): the half-step lag of the dashpot velocity in
   // velocity Verlet makes e err by ~1% at t_c / 150 for e = 0.2, ~0.4% here.
   const double m = probe.bodies().mass[0];
   c.dt = M_PI * std::sqrt(0.5 * m / c.materials[0].normal_stiffness) / 400.0;
   DemSystem dem(c, {make_sphere_contact_shape(0.05)});
-  dem.add_particle(0, 0, Vec3(-0.06, 0, 0), Quat::Identity(), Vec3(0.5, 0, 0));
-  dem.add_particle(0, 0, Vec3(0.06, 0, 0), Quat::Identity(), Vec3(-0.5, 0, 0));
+  dem.add_body(0, 0, Vec3(-0.06, 0, 0), Quat::Identity(), Vec3(0.5, 0, 0));
+  dem.add_body(0, 0, Vec3(0.06, 0, 0), Quat::Identity(), Vec3(-0.5, 0, 0));
   const double v0 = 1.0;
   for (int s = 0; s < 2000; ++s) dem.step();
   const auto& b = dem.bodies();
@@ -55,10 +55,10 @@ TEST(ContactLaw, WallRestitutionMatchesRequest) {
   wall.normal = Vec3(0, 0, 1);
   c.walls = {wall};
   DemSystem probe(c, {make_sphere_contact_shape(0.05)});
-  probe.add_particle(0, 0, Vec3::Zero());
+  probe.add_body(0, 0, Vec3::Zero());
   c.dt = M_PI * std::sqrt(probe.bodies().mass[0] / c.materials[0].normal_stiffness) / 150.0;
   DemSystem dem(c, {make_sphere_contact_shape(0.05)});
-  dem.add_particle(0, 0, Vec3(0, 0, -0.44), Quat::Identity(), Vec3(0, 0, -1.0));
+  dem.add_body(0, 0, Vec3(0, 0, -0.44), Quat::Identity(), Vec3(0, 0, -1.0));
   for (int s = 0; s < 20000; ++s) dem.step();
   EXPECT_NEAR(dem.bodies().velocity[0].z() / e, 1.0, 0.01);
 }
@@ -87,12 +87,12 @@ InclineResult run_incline(double tan_theta, double mu, bool lock_rotation, doubl
   c.body_forces.gravity = g * Vec3(std::sin(theta), 0.0, -std::cos(theta));
   const double r = 0.05;
   DemSystem probe(c, {make_sphere_contact_shape(r)});
-  probe.add_particle(0, 0, Vec3::Zero());
+  probe.add_body(0, 0, Vec3::Zero());
   c.dt = 0.2 * probe.critical_time_step();
   DemSystem dem(c, {make_sphere_contact_shape(r)});
   // Start at the static overlap m g cos(theta) / k_n.
   const double m = probe.bodies().mass[0];
-  dem.add_particle(0, 0, Vec3(0, 0, r - m * g * std::cos(theta) / c.materials[0].normal_stiffness));
+  dem.add_body(0, 0, Vec3(0, 0, r - m * g * std::cos(theta) / c.materials[0].normal_stiffness));
   if (lock_rotation) dem.bodies().inertia[0] = Vec3::Constant(1e30);
   const int steps = static_cast<int>(duration / c.dt);
   const double x_settled = 0.0;
@@ -151,13 +151,13 @@ TEST(ContactLaw, NoEnergyDriftWithoutDamping) {
     }
   }
   DemSystem probe(c, {make_sphere_contact_shape(0.05)});
-  probe.add_particle(0, 0, Vec3::Zero());
+  probe.add_body(0, 0, Vec3::Zero());
   // 0.05 x critical: omega dt ~ 0.05 for a pair, so the O((omega dt)^2) per-collision error of
   // velocity Verlet is ~1e-3 of the collision energy.
   c.dt = 0.05 * probe.critical_time_step();
   DemSystem dem(c, {make_sphere_contact_shape(0.05)});
   for (int k = 0; k < 8; ++k)
-    dem.add_particle(0, 0, Vec3(-0.15 + 0.1 * (k % 4), -0.1 + 0.2 * (k / 4), 0.1 * (k % 3)),
+    dem.add_body(0, 0, Vec3(-0.15 + 0.1 * (k % 4), -0.1 + 0.2 * (k / 4), 0.1 * (k % 3)),
                      Quat::Identity(),
                      Vec3(std::cos(1.3 * k), std::sin(2.1 * k), std::cos(0.7 * k)));
   dem.compute_forces();

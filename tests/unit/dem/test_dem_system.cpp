@@ -61,7 +61,7 @@ DemSystem settle(int threads, int steps) {
   set_thread_count(threads);
   DemConfig c = box(0.03);
   DemSystem probe(c, test_shapes());
-  probe.add_particle(0, 0, Vec3(0, 0, 0.05));
+  probe.add_body(0, 0, Vec3(0, 0, 0.05));
   c.dt = 0.2 * probe.critical_time_step();
   DemSystem dem(c, test_shapes());
   std::mt19937 rng(9);
@@ -69,7 +69,7 @@ DemSystem settle(int threads, int steps) {
   for (int k = 0; k < 30; ++k) {  // layers of 3 x 3, 13 mm apart (particles are <= 12 mm)
     const Vec3 x(0.013 * (k % 3 - 1) + 0.002 * u(rng), 0.013 * (k / 3 % 3 - 1),
                  0.012 + 0.013 * (k / 9));
-    dem.add_particle(k % 4, 0, x, reference::random_rotation(rng), Vec3(0.1 * u(rng), 0, 0));
+    dem.add_body(k % 4, 0, x, reference::random_rotation(rng), Vec3(0.1 * u(rng), 0, 0));
   }
   for (int k = 0; k < steps; ++k) {
     dem.step();
@@ -106,7 +106,7 @@ TEST(DemSystem, ParticlesComeToRestAboveTheFloor) {
 TEST(DemSystem, ValidateRejectsTooLargeStep) {
   DemConfig c = box(0.03);
   DemSystem dem(c, test_shapes());
-  dem.add_particle(0, 0, Vec3(0, 0, 0.05));
+  dem.add_body(0, 0, Vec3(0, 0, 0.05));
   const double critical = dem.critical_time_step();
   c.dt = 0.9 * c.safety * critical;
   EXPECT_NO_THROW(c.validate(dem.bodies(), dem.shapes()));
@@ -141,12 +141,12 @@ TEST(DemSystem, PeriodicAxisWrapsAndCollidesAcross) {
   c.materials[0].friction = 0.0;
   const ContactShape s = make_sphere_contact_shape(0.01);
   DemSystem probe(c, {s});
-  probe.add_particle(0, 0, Vec3(0.05, 0.05, 0.05));
+  probe.add_body(0, 0, Vec3(0.05, 0.05, 0.05));
   c.dt = 0.05 * probe.critical_time_step();
   DemSystem dem(c, {s});
   // Two spheres approaching each other across the x faces.
-  dem.add_particle(0, 0, Vec3(0.015, 0.05, 0.05), Quat::Identity(), Vec3(-0.2, 0, 0));
-  dem.add_particle(0, 0, Vec3(0.085, 0.05, 0.05), Quat::Identity(), Vec3(0.2, 0, 0));
+  dem.add_body(0, 0, Vec3(0.015, 0.05, 0.05), Quat::Identity(), Vec3(-0.2, 0, 0));
+  dem.add_body(0, 0, Vec3(0.085, 0.05, 0.05), Quat::Identity(), Vec3(0.2, 0, 0));
   const int steps = static_cast<int>(0.15 / c.dt);
   bool touched = false;
   for (int k = 0; k < steps; ++k) {

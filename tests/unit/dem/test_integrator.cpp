@@ -95,7 +95,7 @@ TEST(Integrator, FreeFallIsExact) {
   config.domain.hi = Vec3(10, 10, 10);
   config.body_forces.gravity = Vec3(0.0, 0.0, -9.81);
   DemSystem dem(config, {make_sphere_contact_shape(0.1)});
-  dem.add_particle(0, 0, Vec3(0.0, 0.0, 1.0), Quat::Identity(), Vec3(0.5, 0.0, 2.0));
+  dem.add_body(0, 0, Vec3(0.0, 0.0, 1.0), Quat::Identity(), Vec3(0.5, 0.0, 2.0));
   dem.advance(1000);
   const double t = dem.time();
   EXPECT_NEAR(dem.bodies().position[0].x(), 0.5 * t, 1e-12);
@@ -116,7 +116,7 @@ TEST(Integrator, BuoyancyAndOscillationForces) {
   config.body_forces.oscillation.period = 0.5;
   config.body_forces.oscillation.direction = Vec3(2.0, 0.0, 0.0);  // normalised on use
   DemSystem dem(config, {make_sphere_contact_shape(0.1)});
-  dem.add_particle(0, 0, Vec3::Zero());
+  dem.add_body(0, 0, Vec3::Zero());
   dem.advance(400);
   const double t = dem.time();
   // Net gravity of a body twice as dense as the fluid: g (1 - 1000/2000) = -5 m/s^2, exact.
