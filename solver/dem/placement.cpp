@@ -4,8 +4,16 @@
 #include <array>
 #include <cmath>
 
+#include "solver/common/rng.hpp"
+
 namespace rwmi::dem {
 namespace {
+
+// Counter-RNG counters of a body's draws (the stream id is the body index): placement
+// attempts count from 0, orientation and velocity draws have their own counters above them.
+constexpr std::uint64_t kOrientationCounter = std::uint64_t{1} << 32;
+constexpr std::uint64_t kVelocityCounter = std::uint64_t{2} << 32;
+constexpr double kTwoPi = 6.283185307179586;
 
 // Uniform cells of at least the largest diameter: a new sphere can only overlap spheres whose
 // centres lie in its own or the 26 neighbouring cells.
@@ -64,8 +72,6 @@ std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
   // Occupied spheres may lie outside the region: the grid covers both (clamped cells).
   SphereGrid grid(lo, hi, std::max(2.0 * largest, 1e-300));
   for (const Sphere& s : occupied) grid.add(s);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   // Largest first (the big holes are taken before small spheres fragment the space), the
   // result in the given order.
   std::vector<std::size_t> order(radii.size());
@@ -78,9 +84,10 @@ std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
     const double r = radii[k];
     bool placed = false;
     for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
+      const auto w = philox_words(seed, k, static_cast<std::uint64_t>(attempt));
       Vec3 x;
       for (int a = 0; a < 3; ++a)
-        x[a] = lo[a] + r + unit(rng) * std::max(0.0, hi[a] - lo[a] - 2 * r);
+        x[a] = lo[a] + r + unit_closed_open(w[a]) * std::max(0.0, hi[a] - lo[a] - 2 * r);
       const Sphere s{x, r};
       if (grid.free(s)) {
         grid.add(s);
@@ -95,13 +102,19 @@ std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
   return placed_at;
 }
 
-Eigen::Quaterniond random_orientation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q;
-  do {
-    q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng));
-  } while (q.norm() < 1e-6);
-  return q.normalized();
+Eigen::Quaterniond random_orientation(std::uint64_t seed, std::uint64_t body) {
+  const auto w = philox_words(seed, body, kOrientationCounter);
+  const double u1 = unit_closed_open(w[0]);
+  const double a2 = kTwoPi * unit_closed_open(w[1]), a3 = kTwoPi * unit_closed_open(w[2]);
+  const double r1 = std::sqrt(1.0 - u1), r2 = std::sqrt(u1);
+  return Eigen::Quaterniond(r2 * std::cos(a3), r1 * std::sin(a2), r1 * std::cos(a2),
+                            r2 * std::sin(a3))
+      .normalized();
+}
+
+Vec3 random_velocity(std::uint64_t seed, std::uint64_t body, double speed) {
+  const auto z = counter_normals3(seed, body, kVelocityCounter);
+  return speed * Vec3(z[0], z[1], z[2]);
 }
 
 }  // namespace rwmi::dem

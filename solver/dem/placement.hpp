@@ -1,9 +1,11 @@
 #pragma once
-// Initial placement of particles for scenes: random sequential addition of bounding spheres
+// Initial placement of bodies for scenes: random sequential addition of bounding spheres
 // (each new centre drawn uniformly in the region, rejected while its sphere overlaps one placed
-// before), and uniformly random orientations. Deterministic for a given seed.
+// before), uniformly random orientations and Gaussian velocities. Every draw comes from the
+// counter RNG (solver/common/rng.hpp) keyed by (seed, body index, what is drawn), so a fill is
+// the same with every compiler and standard library, and one body's draws do not depend on
+// how many attempts the others needed.
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "solver/common/vec.hpp"
@@ -24,7 +26,11 @@ std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
                                          const std::vector<Sphere>& occupied = {},
                                          int attempts = 2000);
 
-// A rotation drawn uniformly from SO(3) (normalised 4D Gaussian).
-Eigen::Quaterniond random_orientation(std::mt19937_64& rng);
+// A rotation drawn uniformly from SO(3) for body `body` of a fill with `seed` (Shoemake's
+// subgroup algorithm: a uniform point on the unit 3-sphere from three uniform numbers).
+Eigen::Quaterniond random_orientation(std::uint64_t seed, std::uint64_t body);
+
+// A velocity with independent normal components of mean 0 and standard deviation `speed`.
+Vec3 random_velocity(std::uint64_t seed, std::uint64_t body, double speed);
 
 }  // namespace rwmi::dem

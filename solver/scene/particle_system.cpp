@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
+
+#include "solver/common/rng.hpp"
 
 namespace rwmi::scene {
 
@@ -30,7 +31,7 @@ std::unique_ptr<dem::DemSystem> make_dem_system(const Scene& scene) {
   auto system = std::make_unique<dem::DemSystem>(dem_config(scene), std::move(shapes));
   for (const BodyConfig& b : p.bodies) {
     const std::size_t i = system->add_body(b.shape, b.material, b.position, b.orientation,
-                                               b.velocity, b.angular_velocity);
+                                           b.velocity, b.angular_velocity);
     system->bodies().fixed[i] = b.fixed ? 1 : 0;
   }
   return system;
@@ -72,13 +73,15 @@ BedReport bed_packing(const dem::DemSystem& dem, const Scene& scene, int samples
   for (std::size_t k = 0; k < top; ++k) report.bed_height += tops[k] / static_cast<double>(top);
   std::vector<Pose> poses(b.size());
   for (std::size_t i = 0; i < b.size(); ++i) poses[i] = dem.shape_frame_pose(i);
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> u(0.2, 0.8);
+  // Sample points uniform in the middle 60 % of the box and of the bed height (counter RNG,
+  // seed 1, stream = sample index).
+  auto middle = [](std::uint32_t word) { return 0.2 + 0.6 * unit_closed_open(word); };
   int inside = 0;
   for (int s = 0; s < samples; ++s) {
+    const auto w = philox_words(1, static_cast<std::uint64_t>(s), 0);
     Vec3 x;
-    for (int a = 0; a < 3; ++a) x[a] = lo[a] + u(rng) * (hi[a] - lo[a]);
-    const double h = u(rng) * report.bed_height;
+    for (int a = 0; a < 3; ++a) x[a] = lo[a] + middle(w[a]) * (hi[a] - lo[a]);
+    const double h = middle(w[3]) * report.bed_height;
     x[axis] = sign < 0 ? lo[axis] + h : hi[axis] - h;
     for (std::size_t i = 0; i < b.size(); ++i) {
       const ParticleShapeConfig& shape = scene.particles.shapes[b.shape[i]];

@@ -193,15 +193,13 @@ void read_fill(const json& value, const std::string& path, const DomainConfig& d
                          " m (random sequential addition of bounding spheres, largest first); "
                          "enlarge " +
                          o.key_path("min") + "/max or the domain, or lower the count");
-  std::mt19937_64 rng(seed ^ 0x5DEECE66DULL);
-  std::normal_distribution<double> g;
   for (long long k = 0; k < count; ++k) {
     BodyConfig b;
     b.shape = shapes[k % shapes.size()];
     b.material = material;
     b.position = centres[k];
-    b.orientation = dem::random_orientation(rng);
-    b.velocity = speed * Vec3(g(rng), g(rng), g(rng));
+    b.orientation = dem::random_orientation(seed, static_cast<std::uint64_t>(k));
+    b.velocity = dem::random_velocity(seed, static_cast<std::uint64_t>(k), speed);
     p.bodies.push_back(b);
   }
 }

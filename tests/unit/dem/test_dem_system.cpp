@@ -1,5 +1,6 @@
-// DemSystem: metaball particles settle in a box (bit-identical for 1 and 2 threads),
-// validate() names the key and the valid range, periodic wrapping, sub-steps.
+// DemSystem: metaball bodies settle in a box; a crowded box above every serial threshold of the
+// DEM's loops is bit-identical for 1 and 2 threads; validate() names the key and the valid
+// range, periodic wrapping, sub-steps.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/dem/dem_system.hpp"
+#include "solver/dem/loops.hpp"
 #include "solver/dem/time_step.hpp"
 #include "tests/unit/dem/test_contact_reference.hpp"
 
@@ -81,16 +83,57 @@ DemSystem settle(int threads, int steps) {
   return dem;
 }
 
-TEST(DemSystem, SettlingIsBitIdenticalForOneAndTwoThreads) {
-  const DemSystem one = settle(1, 1500), two = settle(2, 1500);
-  EXPECT_GT(one.stats().contacts, 10u);
+// A crowded box above every serial threshold of the DEM's loops (loops.hpp): more than
+// kSerialBelow bodies (body loops, wall contacts) and candidate pairs (pair loop), and more than
+// one broad-phase block of kBodyBlock bodies. Layers of 8 x 8 bodies 12.5 mm apart (bodies are
+// <= 12 mm) with random velocities, periodic in x (pairs across the faces), walls in y and a
+// tilted floor, so that pairs, periodic pairs and wall contacts all form within the run.
+DemSystem crowded_box(int threads, int steps) {
+  set_thread_count(threads);
+  const index_t n = std::max(kSerialBelow, kBodyBlock) + 64;
+  const double half = 0.05, spacing = 0.0125;
+  DemConfig c = box(half);
+  c.domain.periodic = {true, false, false};
+  c.walls.erase(c.walls.begin(), c.walls.begin() + 2);  // the x walls
+  DemSystem probe(c, test_shapes());
+  probe.add_body(0, 0, Vec3(0, 0, 0.05));
+  c.dt = 0.2 * probe.critical_time_step();
+  DemSystem dem(c, test_shapes());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (index_t k = 0; k < n; ++k) {
+    const Vec3 x(spacing * (k % 8 - 3.5), spacing * (k / 8 % 8 - 3.5), 0.008 + spacing * (k / 64));
+    dem.add_body(static_cast<int>(k % 4), 0, x, reference::random_rotation(rng),
+                 Vec3(0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)));
+  }
+  for (int k = 0; k < steps; ++k) dem.step();
+  return dem;
+}
+
+TEST(DemSystem, CrowdedBoxIsBitIdenticalForOneAndTwoThreads) {
+  const DemSystem one = crowded_box(1, 200);
+  const DemSystem two = crowded_box(2, 200);
+  EXPECT_EQ(thread_count(), 2);
+  set_thread_count(0);
+  std::printf("bodies %zu, candidate pairs %zu, contacts %zu (%zu with walls)\n",
+              one.bodies().size(), one.stats().candidate_pairs, one.stats().contacts,
+              one.stats().wall_contacts);
+  // The parallel branches really ran: every loop was above its serial threshold.
+  EXPECT_GT(static_cast<index_t>(one.bodies().size()), std::max(kSerialBelow, kBodyBlock));
+  EXPECT_GT(static_cast<index_t>(one.stats().candidate_pairs), kSerialBelow);
+  EXPECT_GT(one.stats().contacts, 20u);
+  EXPECT_GT(one.stats().wall_contacts, 10u);
+  EXPECT_EQ(one.stats().contacts, two.stats().contacts);
+  EXPECT_EQ(one.stats().iterations, two.stats().iterations);
   for (std::size_t i = 0; i < one.bodies().size(); ++i) {
     ASSERT_EQ(one.bodies().position[i], two.bodies().position[i]) << i;
+    ASSERT_EQ(one.bodies().velocity[i], two.bodies().velocity[i]) << i;
+    ASSERT_EQ(one.bodies().orientation[i].coeffs(), two.bodies().orientation[i].coeffs()) << i;
     ASSERT_EQ(one.bodies().angular_velocity[i], two.bodies().angular_velocity[i]) << i;
   }
 }
 
-TEST(DemSystem, ParticlesComeToRestAboveTheFloor) {
+TEST(DemSystem, BodiesComeToRestAboveTheFloor) {
   const DemSystem dem = settle(2, 25000);
   double ke = total_kinetic_energy(dem.bodies()), mgh = 0.0;
   for (std::size_t i = 0; i < dem.bodies().size(); ++i) mgh += dem.bodies().mass[i] * 9.81 * 0.01;
