@@ -17,3 +17,9 @@ foreach(lib common scene io rwm lbm dem imaging coupling vis)
 endforeach()
 set_target_properties(rwmi-bench PROPERTIES ENABLE_EXPORTS ON
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# A run without rows (listing, an empty filter) writes no bench.csv.
+add_test(NAME rwmi_bench_without_rows_writes_nothing
+  COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:rwmi-bench>
+    -DDIR=${CMAKE_CURRENT_BINARY_DIR}/without_rows -P ${CMAKE_CURRENT_SOURCE_DIR}/list_writes_nothing.cmake)
+set_tests_properties(rwmi_bench_without_rows_writes_nothing PROPERTIES LABELS unit)

@@ -1,10 +1,10 @@
-// DEM step throughput (paper §2.2): 1 000 and 10 000 sphero-metaball particles of 4 control
+// DEM step throughput (paper §2.2): 1 000 and 10 000 sphero-metaball bodies of 4 control
 // points in a dense periodic simple-cubic packing (about 6 touching neighbours each, random
 // orientations), 1 and 2 threads. One benchmark iteration = one DEM step (broad phase, narrow
 // phase with warm starts, contact law, integration). Counters: steps_per_s [steps/s],
 // contacts_per_s [contacts/s] (touching pairs resolved per second), and the mean contacts per
-// particle [1] as a check of the packing. Target (issue 5): >= 20 steps/s at 10 000 particles
-// on 2 cores.
+// body [1] as a check of the packing. Target (issue 5): >= 20 steps/s at 10 000 bodies on 2
+// cores.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,7 +23,7 @@ using namespace rwmi;
 using namespace rwmi::dem;
 
 // A tetrahedral 4-point core (points 0.25 from the centre, inner radius 0.25 each) dilated by
-// R_s = 0.15: an irregular particle of radius ~0.55 (units of metres here, scale-free).
+// R_s = 0.15: an irregular body of radius ~0.55 (units of metres here, scale-free).
 ContactShape four_point_shape() {
   ContactShape s;
   const double a = 0.25 / std::sqrt(3.0);
@@ -76,7 +76,7 @@ void dem_steps(benchmark::State& state, int n, int threads) {
   const double steps = static_cast<double>(state.iterations());
   state.counters["steps_per_s [steps/s]"] = steps / seconds;
   state.counters["contacts_per_s [contacts/s]"] = contacts / seconds;
-  state.counters["contacts_per_particle [1]"] = 2.0 * contacts / (steps * n);
+  state.counters["contacts_per_body [1]"] = 2.0 * contacts / (steps * n);
   set_thread_count(0);
 }
 

@@ -5,7 +5,8 @@
 // "<benchmark>/<variant>/threads:<N>" and its counters are keyed "<metric> [<unit>]".
 //
 // Usage: rwmi-bench [--csv PATH] [Google Benchmark flags, e.g. --benchmark_filter=rwm]
-// (default PATH ./bench.csv).
+// (default PATH ./bench.csv). A run that produces no rows (--benchmark_list_tests, a filter
+// that matches nothing) writes no file.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -79,6 +80,7 @@ std::string format_value(double v) {
 class TableReporter : public benchmark::BenchmarkReporter {
  public:
   bool ReportContext(const Context& context) override {
+    ran_ = true;
     std::printf("rwmi-bench on %d CPU(s) at %.0f MHz\n", context.cpu_info.num_cpus,
                 context.cpu_info.cycles_per_second / 1e6);
     std::printf("%-12s %-28s %7s %-22s %12s  %-20s %10s\n", "benchmark", "variant", "threads",
@@ -131,6 +133,7 @@ class TableReporter : public benchmark::BenchmarkReporter {
   }
 
   const std::vector<Row>& rows() const { return rows_; }
+  bool ran() const { return ran_; }  // false when only listing
 
  private:
   static void print(const Row& r, double wall) {
@@ -139,6 +142,7 @@ class TableReporter : public benchmark::BenchmarkReporter {
                 wall >= 0 ? format_value(wall).c_str() : "");
   }
   std::vector<Row> rows_;
+  bool ran_ = false;
 };
 
 bool write_csv(const std::string& path, const std::vector<Row>& rows) {
@@ -173,6 +177,10 @@ int main(int argc, char** argv) {
   TableReporter table;
   benchmark::RunSpecifiedBenchmarks(&table);
   benchmark::Shutdown();
+  if (table.rows().empty()) {
+    if (table.ran()) std::printf("\nno rows: %s not written\n", csv_path.c_str());
+    return 0;
+  }
   if (!write_csv(csv_path, table.rows())) {
     std::fprintf(stderr, "rwmi-bench: cannot write %s\n", csv_path.c_str());
     return 1;
