@@ -32,6 +32,9 @@ if(RWMI_NATIVE)
   target_compile_options(rwmi_options INTERFACE -march=native)
 endif()
 target_include_directories(rwmi_options INTERFACE ${PROJECT_SOURCE_DIR})
+# Eigen's OpenMP-parallel matrix products block their sums by the thread count, so results
+# (e.g. the sphero-metaball core fit) would change with it; rwmi parallelises its own loops.
+target_compile_definitions(rwmi_options INTERFACE EIGEN_DONT_PARALLELIZE)
 
 # rwmi_add_module(NAME SOURCES... [DEPS ...]): one static library per solver module.
 function(rwmi_add_module name)

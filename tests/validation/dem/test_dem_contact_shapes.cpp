@@ -13,6 +13,7 @@
 #include <limits>
 #include <random>
 
+#include "solver/common/parallel.hpp"
 #include "solver/dem/contact_geometry.hpp"
 #include "solver/dem/contact_shape_metaball.hpp"
 #include "tests/unit/dem/test_contact_reference.hpp"
@@ -233,6 +234,29 @@ RWMI_TIER_TEST(RWMI_DEM_SUITE, WarmStartOnLocalPairSwitchesToGlobal) {
 
 RWMI_TIER_TEST(RWMI_DEM_SUITE, PlaneSupportPointIsGlobal) {
   check_plane(RWMI_DEM_POSE_COUNT / 2, 3);
+}
+
+// The contact shapes built from the shape files (sphero-metaball core fit, mass properties,
+// surface samples) are bit-identical for 1 and 2 threads, as the DEM is: otherwise a scene's
+// bodies differ with the thread count before the first step. (Eigen's own OpenMP-parallel
+// matrix products block their sums by the thread count; they are off: EIGEN_DONT_PARALLELIZE.)
+RWMI_TIER_TEST(RWMI_DEM_SUITE, ShapesFromFilesAreIndependentOfTheThreadCount) {
+  for (const char* name : {"B", "D"}) {
+    const std::string path = std::string(RWMI_SOURCE_DIR) + "/data/particles/" + name + ".json";
+    if (!std::filesystem::exists(path)) continue;
+    set_thread_count(1);
+    const ContactShape one = contact_shape_from_file(path, 1.0, 0.2);
+    set_thread_count(2);
+    const ContactShape two = contact_shape_from_file(path, 1.0, 0.2);
+    set_thread_count(0);
+    EXPECT_EQ(one.points, two.points) << name;
+    EXPECT_EQ(one.weights, two.weights) << name;
+    EXPECT_EQ(one.dilation, two.dilation) << name;
+    EXPECT_EQ(one.volume, two.volume) << name;
+    EXPECT_EQ(one.inertia_per_density, two.inertia_per_density) << name;
+    EXPECT_EQ(one.bounding_radius, two.bounding_radius) << name;
+    EXPECT_EQ(one.surface_samples, two.surface_samples) << name;
+  }
 }
 
 }  // namespace
