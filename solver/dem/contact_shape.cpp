@@ -75,7 +75,7 @@ void sample_core_surface(ContactShape& s, double spacing_fraction) {
     }
   double radius = 0.0;
   for (const Vec3& p : raw) radius = std::max(radius, p.norm());
-  // Spacing from the particle's equivalent radius (elongated cores get more samples), else from
+  // Spacing from the body's equivalent radius (elongated cores get more samples), else from
   // the sampled radius.
   const double size = s.volume > 0.0 ? std::min(radius, s.equivalent_radius()) : radius;
   const double h = spacing_fraction * size;

@@ -1,5 +1,5 @@
 #pragma once
-// The contact representation of a particle shape: a sphero-metaball (paper §2.2, refs 27, 29),
+// The contact representation of a body's shape: a sphero-metaball (paper §2.2, refs 27, 29),
 // i.e. a core metaball f_c(x) = sum_i k_i / |x - x_i|^2 whose solid {f_c >= 1} is dilated by a
 // sphere of radius R_s. Control points are given in the body's principal frame with the centre
 // of mass at the origin (the frame RigidBodies integrates in), together with the mass
@@ -18,9 +18,9 @@ struct ContactShape {
   std::vector<Vec3> points;     // core control points, principal frame, centroid at origin [m]
   std::vector<double> weights;  // core weights k_i [m^2]
   double dilation = 0.0;        // R_s [m]
-  double volume = 0.0;          // particle volume [m^3]
+  double volume = 0.0;          // body volume [m^3]
   Vec3 inertia_per_density = Vec3::Zero();  // principal moments / density [m^5]
-  double bounding_radius = 0.0;             // of the dilated particle, about the origin [m]
+  double bounding_radius = 0.0;             // of the dilated body, about the origin [m]
   // Pose of the shape file's frame inside the principal frame: x_principal = R x_shape + t.
   Eigen::Quaterniond shape_to_principal = Eigen::Quaterniond::Identity();
   Vec3 shape_origin_in_principal = Vec3::Zero();
@@ -51,7 +51,7 @@ void finish_contact_shape(ContactShape& shape);
 
 // Surface samples of the core: rays from every control point x_i (which lies inside, f -> inf),
 // the first crossing of f = 1 by marching (step core_scale/128) and bisection, then greedy
-// thinning to a spacing of `spacing_fraction` x the particle's equivalent radius (or the sampled
+// thinning to a spacing of `spacing_fraction` x the body's equivalent radius (or the sampled
 // core radius if smaller or without a volume): about 300-900 samples for 0.12; sets
 // surface_samples, sample_spacing, sample_radius, convex_core.
 void sample_core_surface(ContactShape& shape, double spacing_fraction = 0.12);

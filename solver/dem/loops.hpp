@@ -1,8 +1,8 @@
 #pragma once
 // The DEM's loop policy, in one place. Loops over bodies, over candidate pairs and over the
-// broad phase's blocks of bodies go through rwmi::for_each_particle / for_each_index
-// (solver/common/parallel.hpp, OpenMP) for large sets, and are plain loops below the thresholds
-// here, where a parallel region costs more than the work. Every item is processed
+// broad phase's blocks of bodies go through rwmi::for_each_index (solver/common/parallel.hpp,
+// OpenMP, static schedule) for large sets, and are plain loops below the thresholds here, where
+// a parallel region costs more than the work. Every item is processed
 // independently (results per item, summed serially afterwards), so the result is the same
 // either way and for any thread count.
 #include "solver/common/parallel.hpp"
@@ -21,7 +21,7 @@ void serial_below_threshold(index_t n, Item&& item) {
   if (n < kSerialBelow) {
     for (index_t i = 0; i < n; ++i) item(i);
   } else {
-    for_each_particle(n, item);
+    for_each_index(n, item);
   }
 }
 }  // namespace detail

@@ -20,7 +20,7 @@ struct PosedCore {
   ContactShape shape;
   Vec3 position = Vec3::Zero();
   Quat orientation = Quat::Identity();
-  std::vector<Vec3> world;
+  std::vector<Vec3> world{};
   void update() {
     world.resize(shape.size());
     pose_core_points(shape, position, orientation.toRotationMatrix(), world.data());

@@ -47,7 +47,7 @@ std::vector<ContactShape> test_shapes() {
   std::vector<ContactShape> shapes;
   for (int k = 0; k < 3; ++k) {
     ContactShape s = reference::random_core(rng, 0.1);
-    for (Vec3& p : s.points) p *= 0.01;  // 1 cm particles
+    for (Vec3& p : s.points) p *= 0.01;  // 1 cm bodies
     for (double& w : s.weights) w *= 1e-4;
     s.dilation *= 0.01;
     s.volume = 4.0 / 3.0 * M_PI * std::pow(0.0055, 3);
@@ -68,7 +68,7 @@ DemSystem settle(int threads, int steps) {
   DemSystem dem(c, test_shapes());
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int k = 0; k < 30; ++k) {  // layers of 3 x 3, 13 mm apart (particles are <= 12 mm)
+  for (int k = 0; k < 30; ++k) {  // layers of 3 x 3, 13 mm apart (bodies are <= 12 mm)
     const Vec3 x(0.013 * (k % 3 - 1) + 0.002 * u(rng), 0.013 * (k / 3 % 3 - 1),
                  0.012 + 0.013 * (k / 9));
     dem.add_body(k % 4, 0, x, reference::random_rotation(rng), Vec3(0.1 * u(rng), 0, 0));
