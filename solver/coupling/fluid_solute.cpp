@@ -4,12 +4,13 @@
 
 namespace rwmi::coupling {
 
-LatticeVelocityField lbm_velocity_sampler(lbm::LbmSolver& fluid, const NodeGrid& grid) {
+LatticeVelocityFieldF lbm_velocity_sampler(lbm::LbmSolver& fluid, const NodeGrid& grid) {
   const auto& cells = fluid.config().cells;
   if (cells[0] != grid.n[0] || cells[1] != grid.n[1] || cells[2] != grid.n[2])
     throw std::logic_error("lbm_velocity_sampler: fluid lattice and solute node grid differ");
-  const auto& u = fluid.velocity_si();
-  return LatticeVelocityField{grid, u[0].data(), u[1].data(), u[2].data()};
+  fluid.keep_velocity_field(true);
+  const lbm::LbmSolver::VelocityView v = fluid.velocity_field();
+  return LatticeVelocityFieldF{grid, v.u[0], v.u[1], v.u[2], v.to_si};
 }
 
 }  // namespace rwmi::coupling

@@ -24,10 +24,11 @@ struct CollisionParams {
   T u2_limit = 1;            // guard: |u|^2 above this counts as a failure
 };
 
-// Collides one node's 19 shifted populations in place. Returns 1 when the node fails the guard
-// (density not positive, |u|^2 above the limit, or NaN), else 0.
+// Collides one node's 19 shifted populations in place and returns in `u` the node's velocity
+// before the collision (Eq. 15 with Guo's F/2 shift, lattice units). Returns 1 when the node
+// fails the guard (density not positive, |u|^2 above the limit, or NaN), else 0.
 template <Collision kOp, bool kSmagorinsky, class T>
-[[gnu::always_inline]] inline int collide_node(T (&h)[kQ], const CollisionParams<T>& p) {
+[[gnu::always_inline]] inline int collide_node(T (&h)[kQ], const CollisionParams<T>& p, T (&u)[3]) {
   constexpr T c3 = T(3), c45 = T(4.5), c15 = T(1.5);
   T drho = h[0], jx = 0, jy = 0, jz = 0;
 #pragma GCC unroll 9
@@ -44,6 +45,9 @@ template <Collision kOp, bool kSmagorinsky, class T>
   ux *= inv_rho;
   uy *= inv_rho;
   uz *= inv_rho;
+  u[0] = ux;
+  u[1] = uy;
+  u[2] = uz;
   const T u2 = ux * ux + uy * uy + uz * uz;
   const int bad = !(rho > T(0)) | !(u2 <= p.u2_limit);
 
@@ -132,6 +136,13 @@ template <Collision kOp, bool kSmagorinsky, class T>
     h[i + 1] = plus - minus;
   }
   return bad;
+}
+
+// The same without the velocity (unused outputs vanish when inlined).
+template <Collision kOp, bool kSmagorinsky, class T>
+[[gnu::always_inline]] inline int collide_node(T (&h)[kQ], const CollisionParams<T>& p) {
+  T u[3];
+  return collide_node<kOp, kSmagorinsky>(h, p, u);
 }
 
 // Equilibrium (paper Eq. 13) in shifted form, h_i^eq = f_i^eq - w_i.

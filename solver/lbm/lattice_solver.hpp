@@ -1,9 +1,9 @@
 #pragma once
-// The precision-templated implementation behind LbmSolver (float and double instantiated in
-// lattice_solver.cpp). Populations: one array of 19 SoA blocks, a_[i * S + n], holding the
-// shifted values h_i = f_i - w_i. The block stride S >= N is padded so that every block starts
-// on a 64-byte line and the 19 blocks start at different offsets modulo 4 KiB (otherwise, for
-// power-of-two grids, all 19 streams of a kernel map onto the same few L1 sets).
+// The precision-templated implementation behind LbmSolver (float and double instantiated).
+// Populations: one array of 19 SoA blocks, a_[i * S + n], holding the shifted values
+// h_i = f_i - w_i. The block stride S >= N is padded so that every block starts on a 64-byte
+// line and the 19 blocks start at different offsets modulo 4 KiB (otherwise, for power-of-two
+// grids, all 19 streams of a kernel map onto the same few L1 sets).
 //
 // Fast path, AA pattern (Bailey et al. 2009), one array, in place:
 //   even step: node x reads h_i from a[i][x], collides, writes h_i^* to a[opp(i)][x];
@@ -16,44 +16,21 @@
 // reference kernel masks them, the AA kernels run unmasked (vectorised) with a fix-up of the
 // solid nodes' slots before and after (fix_solids).
 // Reference path: two lattices; collide a -> b, pull-stream b -> a, then the same link rules.
-#include <cstddef>
-#include <new>
-#include <utility>
+// Either kernel also writes the node velocity when the step was asked for it (LbmSolver::
+// velocity_field).
+//
+// The members are defined by responsibility in lattice_state_impl.hpp (storage, access, moments,
+// step), lattice_links_impl.hpp (boundary links) and lattice_kernels_impl.hpp (the collision
+// and streaming kernels); lattice_solver_{float,double}.cpp instantiate one precision each.
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "solver/lbm/collision.hpp"
+#include "solver/lbm/lattice_storage.hpp"
 #include "solver/lbm/lbm_solver.hpp"
 
 namespace rwmi::lbm {
-
-// 64-byte aligned storage whose elements are left uninitialised on resize (so that the first
-// write, the parallel initialisation, places the pages).
-template <class T>
-struct LineAllocator {
-  using value_type = T;
-  static constexpr std::align_val_t kAlign{64};
-  LineAllocator() = default;
-  template <class U>
-  LineAllocator(const LineAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlign); }
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-  template <class U>
-  bool operator==(const LineAllocator<U>&) const noexcept {
-    return true;
-  }
-  template <class U>
-  bool operator!=(const LineAllocator<U>&) const noexcept {
-    return false;
-  }
-};
 
 template <class T>
 class LatticeSolver final : public LbmSolver {
@@ -77,24 +54,48 @@ class LatticeSolver final : public LbmSolver {
   };
   // Where post-collision and incoming populations live right after the kernel just run.
   enum class View { kAaEven, kAaOdd, kReference };
+  // Momentum per link group summed over one chunk of links, keyed by its first link.
+  using GroupSums = std::pair<index_t, std::vector<Vec3>>;
+  // The velocity output of a kernel (null pointers when the step does not write it).
+  using VelocityOut = std::array<float*, 3>;
 
+  // Geometry and population slots (lattice_state_impl.hpp).
   index_t neighbour(index_t n, int dx, int dy, int dz) const;
   bool crosses_wall(index_t n, int dir) const;  // n + e_dir outside a non-periodic face
+  index_t population_slot(int i, index_t n) const;
   T post_collision(View v, int j, index_t y) const;
-  void rebuild_links();
-  void apply_links(View v);
-  template <class Kernel>
-  void dispatch(bool mask, Kernel&& kernel);
-  template <bool kOdd, class RowPointers>
-  int run_aa(RowPointers&& row_pointers);
-  // AA: save solid nodes' inputs and put the rest state there (kPark), or write the saved
-  // values back uncollided to the nodes' output slots.
-  template <bool kOdd, bool kPark, class RowPointers>
-  void fix_solids(RowPointers&& row_pointers);
-  int run_aa_even();
-  int run_aa_odd();
-  int run_reference();
+  void initialise_populations();
   [[noreturn]] void raise_guard(index_t cell);
+
+  // Links (lattice_links_impl.hpp).
+  void rebuild_links();
+  void find_solid_runs();
+  int crossed_face(index_t n, int dir) const;  // face crossed by n + e_dir (priority), or -1
+  Link face_or_solid_link(index_t n, int dir, int face) const;
+  Link particle_link(const BoundaryLink& b, int group) const;
+  void apply_links(View v);
+  template <View v>
+  void gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum);
+  template <View v>
+  T incoming(const Link& k, T fd) const;
+  template <View v>
+  T anti_bounce_back(const Link& k, T fd) const;
+  void scatter_links();
+  void add_momentum(std::vector<GroupSums>& partials);
+
+  // Kernels (lattice_kernels_impl.hpp).
+  template <class Kernel>
+  void dispatch(bool mask, bool velocity, Kernel&& kernel);
+  template <bool kOdd, class RowPointers>
+  int run_aa(RowPointers&& row_pointers, const VelocityOut& vel);
+  // AA: save solid nodes' inputs and put the rest state there (kPark), or write the saved
+  // values back uncollided to the nodes' output slots (and zero their velocity).
+  template <bool kOdd, bool kPark, class RowPointers>
+  void fix_solids(RowPointers&& row_pointers, const VelocityOut& vel);
+  int run_aa_even(const VelocityOut& vel);
+  int run_aa_odd(const VelocityOut& vel);
+  int run_reference(const VelocityOut& vel);
+  void pull_stream();
 
   std::array<int, 3> n_;
   index_t stride_ = 0;      // distance between population blocks (>= nodes_, padded)
@@ -107,7 +108,7 @@ class LatticeSolver final : public LbmSolver {
   std::vector<SolidRun> solid_runs_;  // AA fix-up around the kernel
   std::vector<T> solid_saved_;        // the solid nodes' inputs during an AA kernel
   CollisionParams<T> params_;
-  std::vector<T, LineAllocator<T>> a_, b_;
+  LineVector<T> a_, b_;
   std::vector<Link> fixed_links_, links_;
   std::vector<T> link_values_;       // incoming value of each link, this step
   std::vector<index_t> link_slots_;  // where it goes in a_

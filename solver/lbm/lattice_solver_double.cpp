@@ -1,4 +1,8 @@
-#include "solver/lbm/lattice_solver_impl.hpp"
+// LatticeSolver<double>: all members, one translation unit per precision (the kernels are many
+// template instantiations).
+#include "solver/lbm/lattice_kernels_impl.hpp"
+#include "solver/lbm/lattice_links_impl.hpp"
+#include "solver/lbm/lattice_state_impl.hpp"
 
 namespace rwmi::lbm {
 template class LatticeSolver<double>;

@@ -136,7 +136,7 @@ void LbmConfig::validate() const {
                        "periodic, because the opposite face is periodic");
   }
   for (int f = 0; f < 6; ++f) {
-    const FaceBoundary& b = faces[f];
+    const FaceCondition& b = faces[f];
     if (!finite(b.velocity))
       throw InputError(face_key(f) + ".velocity", vec_string(b.velocity), "finite m/s");
     if (b.kind == BoundaryKind::kMovingWall && b.velocity[f / 2] != 0)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/domain_faces.hpp"
 #include "solver/common/units.hpp"
 #include "solver/common/vec.hpp"
 
@@ -18,12 +19,13 @@ namespace rwmi::lbm {
 enum class Collision { kBgk, kTrt, kRegularized };
 enum class Precision { kFloat, kDouble };
 enum class Streaming { kFast, kReference };  // AA in-place pattern | readable two-lattice
+// What the fluid does at a domain face (solver/common/domain_faces.hpp numbers the faces).
 enum class BoundaryKind { kPeriodic, kNoSlip, kMovingWall, kVelocityInlet, kPressureOutlet };
 
-// Faces in the order x_min, x_max, y_min, y_max, z_min, z_max.
-inline constexpr const char* kFaceNames[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+// The scene keys of the faces, x_min .. z_max (the one table of domain_faces.hpp).
+inline constexpr const auto& kFaceNames = kFaceKeys;
 
-struct FaceBoundary {
+struct FaceCondition {
   BoundaryKind kind = BoundaryKind::kPeriodic;
   Vec3 velocity = Vec3::Zero();  // m/s: wall velocity (moving_wall) or inflow (velocity_inlet)
   double pressure = 0.0;         // Pa, gauge pressure relative to rho*cs^2 (pressure_outlet)
@@ -38,10 +40,10 @@ struct LbmConfig {
   double smagorinsky = 0.0;       // Smagorinsky constant C_s (0 = off)
   Precision precision = Precision::kDouble;
   Streaming streaming = Streaming::kFast;
-  Vec3 body_acceleration = Vec3::Zero();  // m/s^2, applied as force density rho*g (Guo)
-  Vec3 initial_velocity = Vec3::Zero();   // m/s
-  std::array<FaceBoundary, 6> faces;
-  double mach_limit = 0.5;         // run-time guard: stop when |u|/cs exceeds this
+  Vec3 body_acceleration = Vec3::Zero();        // m/s^2, applied as force density rho*g (Guo)
+  Vec3 initial_velocity = Vec3::Zero();         // m/s
+  std::array<FaceCondition, kFaceCount> faces;  // by Face
+  double mach_limit = 0.5;                      // run-time guard: stop when |u|/cs exceeds this
   double expected_velocity = 0.0;  // m/s, largest velocity expected; 0 = estimate from input
 
   // Throws rwmi::InputError naming the scene key, the value and the valid range.

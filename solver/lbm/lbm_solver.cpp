@@ -1,5 +1,7 @@
 #include "solver/lbm/lbm_solver.hpp"
 
+#include <algorithm>
+
 #include "solver/common/log.hpp"
 #include "solver/lbm/collision.hpp"
 #include "solver/lbm/lattice_solver.hpp"
@@ -27,7 +29,8 @@ Vec3 LbmSolver::link_force_si(int group) const {
 }
 
 void LbmSolver::set_equilibrium(index_t n, double rho, const Vec3& u) {
-  // Guo's scheme: the stored populations carry momentum rho u - F/2.
+  // Guo's scheme: the stored populations carry momentum rho u - F/2. (set_population marks
+  // the state changed.)
   for (int i = 0; i < kQ; ++i)
     set_population(i, n, kW[i] + equilibrium_shifted<double>(i, rho, u.x(), u.y(), u.z()));
 }
@@ -41,6 +44,40 @@ void LbmSolver::moments(index_t n, double& rho, Vec3& u) const {
   }
   rho = r;
   u = Vec3(j[0] + 0.5 * force_lb_[0], j[1] + 0.5 * force_lb_[1], j[2] + 0.5 * force_lb_[2]) / r;
+}
+
+void LbmSolver::state_changed() {
+  macro_step_ = -1;
+  if (field_step_ == steps_) field_step_ = -1;  // computed for the state now changed
+}
+
+std::array<float*, 3> LbmSolver::velocity_output() {
+  if (lattice_velocity_[0].size() != static_cast<std::size_t>(nodes_)) {
+    for (auto& c : lattice_velocity_) c.resize(nodes_);
+    for_each_chunk(nodes_, [&](index_t begin, index_t end) {
+      for (auto& c : lattice_velocity_) std::fill(c.begin() + begin, c.begin() + end, 0.0f);
+    });
+  }
+  return {lattice_velocity_[0].data(), lattice_velocity_[1].data(), lattice_velocity_[2].data()};
+}
+
+LbmSolver::VelocityView LbmSolver::velocity_field() {
+  if (field_step_ < 0 || field_step_ < steps_ - 1) {
+    // Not written by the last step: one pass over the current state.
+    std::vector<double> rho;
+    std::array<std::vector<double>, 3> u;
+    compute_moments(rho, u);
+    const std::array<float*, 3> out = velocity_output();
+    for_each_cell(nodes_, [&](index_t n) {
+      for (int a = 0; a < 3; ++a) out[a][n] = static_cast<float>(u[a][n]);
+    });
+    field_step_ = steps_;
+  }
+  VelocityView v;
+  for (int a = 0; a < 3; ++a) v.u[a] = lattice_velocity_[a].data();
+  v.state_step = field_step_;
+  v.to_si = config_.units.dx / config_.units.dt;
+  return v;
 }
 
 void LbmSolver::update_macroscopic() {

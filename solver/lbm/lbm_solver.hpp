@@ -11,6 +11,7 @@
 
 #include "solver/common/parallel.hpp"
 #include "solver/lbm/boundary_links.hpp"
+#include "solver/lbm/lattice_storage.hpp"
 #include "solver/lbm/lbm_config.hpp"
 
 namespace rwmi::lbm {
@@ -65,10 +66,28 @@ class LbmSolver {
   // Density and velocity of node n from its populations (Eqs. 14-15 with Guo's F/2 shift).
   void moments(index_t n, double& rho, Vec3& u) const;
 
-  // Macroscopic fields in SI (kg/m^3, m/s) as SoA arrays on the node grid; computed on demand
-  // and cached for the current step. Solid nodes report rho0 and zero velocity.
+  // Macroscopic fields in SI (kg/m^3, m/s) of the current state as SoA arrays on the node grid
+  // (for output); computed on demand by a pass over the populations and cached until the next
+  // step or state change. Solid nodes report rho0 and zero velocity.
   const std::array<std::vector<double>, 3>& velocity_si();
   const std::vector<double>& density_si();
+
+  // Velocity hand-off to a consumer (the random walk's trilinear sampler, paper §2.4.1).
+  // When asked for -- for the next step only (request_velocity_field) or for every step
+  // (keep_velocity_field(true)) -- the collision kernel also writes the velocity of the state it
+  // collides, in the same pass over the populations: u(t) of the step t -> t + dt (Eq. 15 with
+  // Guo's F/2 shift, as compute_moments), lattice units, float SoA on the node grid, solid
+  // nodes 0. Off by default: the plain step writes nothing extra.
+  struct VelocityView {
+    const float* u[3] = {nullptr, nullptr, nullptr};
+    long state_step = -1;  // u is the velocity of the state after this many steps
+    double to_si = 1.0;    // dx/dt: lattice velocity -> m/s
+  };
+  void request_velocity_field() { velocity_once_ = true; }
+  void keep_velocity_field(bool on) { velocity_always_ = on; }
+  // The field written by the last step's kernel; when that step was not asked for it, the
+  // velocity of the current state, computed now by a separate pass (state_step tells which).
+  VelocityView velocity_field();
 
   // tau, lattice viscosity, largest expected lattice velocity, Mach, grid Reynolds number.
   std::string describe() const;
@@ -78,6 +97,17 @@ class LbmSolver {
  protected:
   explicit LbmSolver(const LbmConfig& config);
   void update_macroscopic();
+  // Every change of the populations or the geometry outside step() calls this: the cached SI
+  // fields (and a velocity field computed for the current state) are stale.
+  void state_changed();
+  // For the kernels: whether this step writes the velocity field, and where (allocated on the
+  // first request; first touch by the same row partition as the populations).
+  bool velocity_wanted() const { return velocity_once_ || velocity_always_; }
+  std::array<float*, 3> velocity_output();
+  void velocity_written() {
+    velocity_once_ = false;
+    field_step_ = steps_;
+  }
 
   LbmConfig config_;
   index_t nodes_ = 0;
@@ -91,6 +121,9 @@ class LbmSolver {
   long macro_step_ = -1;
   std::array<std::vector<double>, 3> velocity_;
   std::vector<double> density_;
+  bool velocity_once_ = false, velocity_always_ = false;
+  long field_step_ = -1;  // state step of lattice_velocity_, -1 = none
+  std::array<LineVector<float>, 3> lattice_velocity_;
 };
 
 }  // namespace rwmi::lbm

@@ -54,8 +54,7 @@ NodeGrid node_grid_for(const SoluteDomain& domain, double dx) {
 }
 
 const char* face_name(int face) {
-  static const char* names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-  return (face >= 0 && face < 6) ? names[face] : "?";
+  return (face >= 0 && face < kFaceCount) ? kFaceSymbols[face] : "?";
 }
 
 const char* boundary_name(FaceBoundary b) {

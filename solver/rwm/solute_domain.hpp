@@ -4,22 +4,21 @@
 #include <array>
 #include <string>
 
+#include "solver/common/domain_faces.hpp"
 #include "solver/common/vec.hpp"
 #include "solver/rwm/node_grid.hpp"
 
 namespace rwmi {
 
+// What the solute does at a domain face (solver/common/domain_faces.hpp numbers the faces).
 enum class FaceBoundary { kPeriodic, kReflecting, kOpen };
-
-// Face order: x-, x+, y-, y+, z-, z+ (face 2a is the low side of axis a, 2a+1 the high side).
-enum Face : int { kXMinus = 0, kXPlus = 1, kYMinus = 2, kYPlus = 3, kZMinus = 4, kZPlus = 5 };
 
 struct SoluteDomain {
   Vec3 lo = Vec3::Zero();
   Vec3 hi = Vec3::Ones();
-  std::array<FaceBoundary, 6> faces = {FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
-                                       FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
-                                       FaceBoundary::kPeriodic, FaceBoundary::kPeriodic};
+  std::array<FaceBoundary, kFaceCount> faces = {FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
+                                                FaceBoundary::kPeriodic, FaceBoundary::kPeriodic,
+                                                FaceBoundary::kPeriodic, FaceBoundary::kPeriodic};
 
   bool periodic(int axis) const { return faces[2 * axis] == FaceBoundary::kPeriodic; }
   // Inside test used for sources: [lo, hi] on every axis ([lo, hi) on periodic axes).
@@ -36,7 +35,7 @@ SoluteDomain make_box_domain(const Vec3& lo, const Vec3& hi, FaceBoundary all_fa
 // flags from the faces.
 NodeGrid node_grid_for(const SoluteDomain& domain, double dx);
 
-const char* face_name(int face);            // "x-", "x+", ...
+const char* face_name(int face);            // kFaceSymbols: "x-", "x+", ...
 const char* boundary_name(FaceBoundary b);  // "periodic", "reflecting", "open"
 
 }  // namespace rwmi

@@ -88,10 +88,12 @@ inline AxisStencil axis_stencil(double p, double lo, double dx, int n, bool peri
   return {i0, i0 + 1, g - fl};
 }
 
-// Lattice velocity field on a NodeGrid, components as SoA arrays of float or double (the LBM's
-// storage); the arrays are not owned and must outlive the sampler. `sample` is the readable
-// scalar version; `sample_block` computes the same interpolation for up to kMaxBlock points
-// with branch-free loops that the compiler vectorises (the step kernel uses it).
+// Lattice velocity field on a NodeGrid, components as SoA arrays of float or double; the
+// arrays are not owned and must outlive the sampler. Values are in any unit: the interpolated
+// velocity times `to_si` is m/s (the LBM hands over lattice units in float with to_si = dx/dt;
+// SI arrays use 1). `sample` is the readable scalar version; `sample_block` computes the same
+// interpolation for up to kMaxBlock points with branch-free loops that the compiler vectorises
+// (the step kernel uses it).
 template <class T>
 struct LatticeVelocityFieldT {
   static constexpr int kMaxBlock = 16;
@@ -99,6 +101,7 @@ struct LatticeVelocityFieldT {
   const T* ux = nullptr;
   const T* uy = nullptr;
   const T* uz = nullptr;
+  double to_si = 1.0;
 
   void sample(double x, double y, double z, double& vx, double& vy, double& vz) const {
     const AxisStencil sx = axis_stencil(x, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
@@ -118,9 +121,9 @@ struct LatticeVelocityFieldT {
       ay += w[c] * static_cast<double>(uy[idx[c]]);
       az += w[c] * static_cast<double>(uz[idx[c]]);
     }
-    vx = ax;
-    vy = ay;
-    vz = az;
+    vx = to_si * ax;
+    vy = to_si * ay;
+    vz = to_si * az;
   }
 
   // The same stencil as axis_stencil for m <= kMaxBlock coordinates of one axis, in the form
@@ -163,6 +166,7 @@ struct LatticeVelocityFieldT {
     const T* const a = ux;
     const T* const b = uy;
     const T* const c = uz;
+    const double s = to_si;
     for (int k = 0; k < m; ++k) {
       const int r00 = iy0[k] * nx + iz0[k] * nxy, r10 = iy1[k] * nx + iz0[k] * nxy;
       const int r01 = iy0[k] * nx + iz1[k] * nxy, r11 = iy1[k] * nx + iz1[k] * nxy;
@@ -170,12 +174,12 @@ struct LatticeVelocityFieldT {
       const int n4 = ix0[k] + r01, n5 = ix1[k] + r01, n6 = ix0[k] + r11, n7 = ix1[k] + r11;
       const double gx = 1.0 - fx[k], gy = 1.0 - fy[k], gz = 1.0 - fz[k];
       const double w00 = gy * gz, w10 = fy[k] * gz, w01 = gy * fz[k], w11 = fy[k] * fz[k];
-      vx[k] = w00 * (gx * a[n0] + fx[k] * a[n1]) + w10 * (gx * a[n2] + fx[k] * a[n3]) +
-              w01 * (gx * a[n4] + fx[k] * a[n5]) + w11 * (gx * a[n6] + fx[k] * a[n7]);
-      vy[k] = w00 * (gx * b[n0] + fx[k] * b[n1]) + w10 * (gx * b[n2] + fx[k] * b[n3]) +
-              w01 * (gx * b[n4] + fx[k] * b[n5]) + w11 * (gx * b[n6] + fx[k] * b[n7]);
-      vz[k] = w00 * (gx * c[n0] + fx[k] * c[n1]) + w10 * (gx * c[n2] + fx[k] * c[n3]) +
-              w01 * (gx * c[n4] + fx[k] * c[n5]) + w11 * (gx * c[n6] + fx[k] * c[n7]);
+      vx[k] = s * (w00 * (gx * a[n0] + fx[k] * a[n1]) + w10 * (gx * a[n2] + fx[k] * a[n3]) +
+                   w01 * (gx * a[n4] + fx[k] * a[n5]) + w11 * (gx * a[n6] + fx[k] * a[n7]));
+      vy[k] = s * (w00 * (gx * b[n0] + fx[k] * b[n1]) + w10 * (gx * b[n2] + fx[k] * b[n3]) +
+                   w01 * (gx * b[n4] + fx[k] * b[n5]) + w11 * (gx * b[n6] + fx[k] * b[n7]));
+      vz[k] = s * (w00 * (gx * c[n0] + fx[k] * c[n1]) + w10 * (gx * c[n2] + fx[k] * c[n3]) +
+                   w01 * (gx * c[n4] + fx[k] * c[n5]) + w11 * (gx * c[n6] + fx[k] * c[n7]));
     }
   }
 };

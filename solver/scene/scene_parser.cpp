@@ -128,10 +128,10 @@ const std::vector<std::string> kLbmFaceKinds = {"periodic", "no_slip", "moving_w
 // fluid.boundaries.<face>: a kind string or {kind, velocity, pressure}. Default for a face that
 // is not given: periodic where the solute face (domain.boundaries) is periodic, else no_slip.
 // The fluid face is periodic exactly when the solute face is (both fields share one torus).
-lbm::FaceBoundary read_lbm_face(const json* value, int face, const DomainConfig& d) {
+lbm::FaceCondition read_lbm_face(const json* value, int face, const DomainConfig& d) {
   const std::string path = std::string("fluid.boundaries.") + lbm::kFaceNames[face];
   const bool solute_periodic = d.faces[face] == FaceBoundary::kPeriodic;
-  lbm::FaceBoundary b;
+  lbm::FaceCondition b;
   b.kind = solute_periodic ? lbm::BoundaryKind::kPeriodic : lbm::BoundaryKind::kNoSlip;
   if (value) {
     if (value->is_string()) {

@@ -1,0 +1,294 @@
+#pragma once
+// LatticeSolver<T> members: boundary links (boundary_links.hpp) -- building them from the
+// domain faces, the solid flags and the particle coupling, and applying their rules after each
+// kernel with the momentum exchange. Included by lattice_solver_{float,double}.cpp only.
+#include <algorithm>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "solver/common/error.hpp"
+#include "solver/lbm/lattice_solver.hpp"
+
+namespace rwmi::lbm {
+namespace detail {
+
+// Link-rule priority where a link crosses two faces at an edge or corner: the stationary wall
+// wins, then the moving wall, the inlet, the outlet.
+inline int priority(BoundaryKind k) {
+  switch (k) {
+    case BoundaryKind::kNoSlip:
+      return 4;
+    case BoundaryKind::kMovingWall:
+      return 3;
+    case BoundaryKind::kVelocityInlet:
+      return 2;
+    case BoundaryKind::kPressureOutlet:
+      return 1;
+    default:
+      return 0;
+  }
+}
+
+// Momentum groups: the six domain faces (0..5), the solid-flag surface, then the particles.
+constexpr int kSolidGroup = 6;
+constexpr int kFirstParticleGroup = 7;
+
+}  // namespace detail
+
+// ---------------------------------------------------------------- building links
+
+template <class T>
+void LatticeSolver<T>::rebuild_links() {
+  if (solid_.size() != static_cast<std::size_t>(nodes_)) solid_.assign(nodes_, 0);
+  find_solid_runs();
+  fixed_links_.clear();
+  for (index_t n = 0; n < nodes_; ++n) {
+    if (solid_[n]) continue;
+    for (int d = 1; d < kQ; ++d) {
+      const int face = crossed_face(n, d);
+      if (face < 0 && !solid_[neighbour(n, kE[d][0], kE[d][1], kE[d][2])]) continue;
+      fixed_links_.push_back(face_or_solid_link(n, d, face));
+    }
+  }
+  // Direction-major order: consecutive links then walk one population block at a constant
+  // stride (a face's nodes), which the hardware prefetchers follow; node-major order would
+  // jump between five blocks at every link.
+  std::stable_sort(fixed_links_.begin(), fixed_links_.end(),
+                   [](const Link& a, const Link& b) { return a.dir < b.dir; });
+  links_ = fixed_links_;
+  particle_groups_ = 0;
+  group_momentum_.clear();
+}
+
+// Runs of solid nodes along x; the row ends x = 0 and N_x - 1 (x-wrapped in the odd step) are
+// runs of their own.
+template <class T>
+void LatticeSolver<T>::find_solid_runs() {
+  solid_runs_.clear();
+  index_t saved = 0;
+  const int nx = n_[0];
+  for (index_t r = 0; r < nodes_ / nx; ++r)
+    for (int x = 0; x < nx;) {
+      if (!solid_[r * nx + x]) {
+        ++x;
+        continue;
+      }
+      int end = x + 1;
+      if (x > 0)
+        while (end < nx - 1 && solid_[r * nx + end]) ++end;
+      solid_runs_.push_back({r, x, end, saved});
+      saved += static_cast<index_t>(kQ) * (end - x);
+      x = end;
+    }
+  solid_saved_.resize(static_cast<std::size_t>(saved));
+  has_solid_ = saved > 0;
+}
+
+template <class T>
+int LatticeSolver<T>::crossed_face(index_t n, int dir) const {
+  const int c[3] = {static_cast<int>(n % n_[0]), static_cast<int>((n / n_[0]) % n_[1]),
+                    static_cast<int>(n / (static_cast<index_t>(n_[0]) * n_[1]))};
+  int face = -1;
+  for (int a = 0; a < 3; ++a) {
+    const int t = c[a] + kE[dir][a];
+    if (config_.periodic(a) || (t >= 0 && t < n_[a])) continue;
+    const int f = 2 * a + (t < 0 ? 0 : 1);
+    if (face < 0 ||
+        detail::priority(config_.faces[f].kind) > detail::priority(config_.faces[face].kind))
+      face = f;
+  }
+  return face;
+}
+
+// The link of fluid node n in direction dir into a domain face (face >= 0) or a solid node.
+template <class T>
+typename LatticeSolver<T>::Link LatticeSolver<T>::face_or_solid_link(index_t n, int dir,
+                                                                     int face) const {
+  Link l{};
+  l.node = n;
+  l.partner = neighbour(n, kE[dir][0], kE[dir][1], kE[dir][2]);
+  const index_t back = neighbour(n, -kE[dir][0], -kE[dir][1], -kE[dir][2]);
+  l.back = (crosses_wall(n, kOpp[dir]) || solid_[back]) ? -1 : back;
+  l.q = T(0.5);
+  l.dir = static_cast<std::int8_t>(dir);
+  l.rho_w = T(1);
+  l.rule = LinkRule::kBounceBack;
+  l.group = detail::kSolidGroup;
+  if (face < 0) return l;
+  const FaceCondition& b = config_.faces[face];
+  const auto& u = config_.units;
+  l.group = face;
+  if (b.kind == BoundaryKind::kMovingWall || b.kind == BoundaryKind::kVelocityInlet)
+    for (int a = 0; a < 3; ++a) l.uw[a] = static_cast<T>(u.velocity_to_lattice(b.velocity[a]));
+  if (b.kind == BoundaryKind::kPressureOutlet) {
+    l.rule = LinkRule::kAntiBounceBack;
+    l.rho_w = static_cast<T>(1.0 + b.pressure / u.pressure_to_si(1.0) / kCs2);
+  }
+  return l;
+}
+
+template <class T>
+void LatticeSolver<T>::set_solid(const std::vector<std::uint8_t>& solid) {
+  if (solid.size() != static_cast<std::size_t>(nodes_))
+    throw InputError("fluid.solid", std::to_string(solid.size()) + " flags",
+                     std::to_string(nodes_) + " flags, one per node");
+  solid_ = solid;
+  rebuild_links();
+  state_changed();  // solid nodes now report rho0 and zero velocity
+}
+
+template <class T>
+typename LatticeSolver<T>::Link LatticeSolver<T>::particle_link(const BoundaryLink& b,
+                                                                int group) const {
+  if (b.node < 0 || b.node >= nodes_ || b.dir < 1 || b.dir >= kQ || !(b.q > 0 && b.q <= 1))
+    throw InputError("coupling.links",
+                     "node " + std::to_string(b.node) + " dir " + std::to_string(b.dir) + " q " +
+                         format_number(b.q),
+                     "node in [0, N), dir in 1..18, q in (0, 1]");
+  Link l{};
+  l.node = b.node;
+  l.dir = static_cast<std::int8_t>(b.dir);
+  l.partner = neighbour(b.node, kE[b.dir][0], kE[b.dir][1], kE[b.dir][2]);
+  const index_t back = neighbour(b.node, -kE[b.dir][0], -kE[b.dir][1], -kE[b.dir][2]);
+  l.back = (crosses_wall(b.node, kOpp[b.dir]) || solid_[back]) ? -1 : back;
+  l.q = static_cast<T>(b.q);
+  for (int a = 0; a < 3; ++a) l.uw[a] = static_cast<T>(b.wall_velocity[a]);
+  l.rho_w = static_cast<T>(b.wall_density);
+  l.rule = b.rule;
+  l.group = detail::kFirstParticleGroup + group;
+  return l;
+}
+
+template <class T>
+void LatticeSolver<T>::set_link_groups(std::vector<LinkGroup> groups) {
+  links_ = fixed_links_;
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (const BoundaryLink& b : groups[g].links)
+      links_.push_back(particle_link(b, static_cast<int>(g)));
+  particle_groups_ = static_cast<int>(groups.size());
+  group_momentum_.assign(groups.size(), Vec3::Zero());
+}
+
+// ---------------------------------------------------------------- applying links
+
+// Gather (every rule reads post-collision values only, so all reads precede all writes), then
+// scatter, then the momentum per group: summed per chunk in link order, then over the chunks
+// in order (deterministic for a given thread count).
+template <class T>
+void LatticeSolver<T>::apply_links(View view) {
+  const index_t count = static_cast<index_t>(links_.size());
+  link_values_.resize(count);
+  link_slots_.resize(count);
+  const int groups = detail::kFirstParticleGroup + particle_groups_;
+  std::mutex partial_lock;
+  std::vector<GroupSums> partials;
+  detail::chunks(count, count < detail::kSerialLinks, [&](index_t l0, index_t l1) {
+    std::vector<Vec3> sum(groups, Vec3::Zero());
+    switch (view) {  // compiled once per view (the view picks the slots read)
+      case View::kAaEven:
+        gather_links<View::kAaEven>(l0, l1, sum);
+        break;
+      case View::kAaOdd:
+        gather_links<View::kAaOdd>(l0, l1, sum);
+        break;
+      default:
+        gather_links<View::kReference>(l0, l1, sum);
+    }
+    const std::lock_guard<std::mutex> hold(partial_lock);
+    partials.emplace_back(l0, std::move(sum));
+  });
+  scatter_links();
+  add_momentum(partials);
+}
+
+// Incoming value and slot of links [l0, l1), and their momentum exchange (Wen et al. 2014):
+// dp = (e_d - u_w) f_d^* + (e_d + u_w) f_opp(d)(t+1).
+template <class T>
+template <typename LatticeSolver<T>::View v>
+void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum) {
+  for (index_t l = l0; l < l1; ++l) {
+    const Link& k = links_[l];
+    const int d = k.dir, o = kOpp[d];
+    // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
+    const T fd = v == View::kAaEven  ? a_[o * stride_ + k.node]
+                 : v == View::kAaOdd ? a_[d * stride_ + k.partner]
+                                     : b_[d * stride_ + k.node];
+    const T in = incoming<v>(k, fd);
+    link_values_[l] = in;
+    // The incoming slot f_opp(d)(x): a[d][x + e_d] after an even step, else a[opp d][x].
+    link_slots_[l] = v == View::kAaEven ? d * stride_ + k.partner : o * stride_ + k.node;
+    const double f_out = double(fd) + kW[d], f_in = double(in) + kW[d];
+    Vec3& dp = sum[k.group];
+    for (int a = 0; a < 3; ++a)
+      dp[a] += (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
+  }
+}
+
+// The link rule (boundary_links.hpp): f_opp(d)(x, t+1) from f_d^*(x) = fd.
+template <class T>
+template <typename LatticeSolver<T>::View v>
+T LatticeSolver<T>::incoming(const Link& k, T fd) const {
+  const int d = k.dir;
+  const T w = T(kW[d]);
+  const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+  const T moving = T(6) * w * eu_w;
+  switch (k.rule) {
+    case LinkRule::kBounceBack:
+      return fd - moving;
+    case LinkRule::kInterpolated:
+      if (k.q < T(0.5) && k.back >= 0)
+        return T(2) * k.q * fd + (T(1) - T(2) * k.q) * post_collision(v, d, k.back) - moving;
+      if (k.q >= T(0.5))
+        return (fd + (T(2) * k.q - T(1)) * post_collision(v, kOpp[d], k.node) - moving) /
+               (T(2) * k.q);
+      return fd - moving;
+    default:
+      return anti_bounce_back<v>(k, fd);
+  }
+}
+
+// Anti-bounce-back with the node's own velocity from its post-collision populations.
+template <class T>
+template <typename LatticeSolver<T>::View v>
+T LatticeSolver<T>::anti_bounce_back(const Link& k, T fd) const {
+  const int d = k.dir;
+  const T w = T(kW[d]);
+  T rho = 1, j[3] = {0, 0, 0};
+  for (int i = 0; i < kQ; ++i) {
+    const T f = post_collision(v, i, k.node);
+    rho += f;
+    for (int a = 0; a < 3; ++a) j[a] += T(kE[i][a]) * f;
+  }
+  T u[3];
+  for (int a = 0; a < 3; ++a) u[a] = (j[a] - T(0.5) * params_.force[a]) / rho;
+  const T eu = T(kE[d][0]) * u[0] + T(kE[d][1]) * u[1] + T(kE[d][2]) * u[2];
+  const T u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  return -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
+}
+
+template <class T>
+void LatticeSolver<T>::scatter_links() {
+  const index_t count = static_cast<index_t>(links_.size());
+  T* a = a_.data();
+  detail::chunks(count, count < detail::kSerialLinks, [&](index_t l0, index_t l1) {
+    for (index_t l = l0; l < l1; ++l) a[link_slots_[l]] = link_values_[l];
+  });
+}
+
+template <class T>
+void LatticeSolver<T>::add_momentum(std::vector<GroupSums>& partials) {
+  std::sort(partials.begin(), partials.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (auto& m : wall_momentum_) m.setZero();
+  for (auto& m : group_momentum_) m.setZero();
+  for (const auto& part : partials)
+    for (std::size_t g = 0; g < part.second.size(); ++g) {
+      if (static_cast<int>(g) < detail::kFirstParticleGroup)
+        wall_momentum_[g] += part.second[g];
+      else
+        group_momentum_[g - detail::kFirstParticleGroup] += part.second[g];
+    }
+}
+
+}  // namespace rwmi::lbm

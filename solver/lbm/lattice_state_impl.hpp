@@ -1,0 +1,170 @@
+#pragma once
+// LatticeSolver<T> members: storage set-up, node geometry, population access, moments and the
+// time step. Included by lattice_solver_{float,double}.cpp only.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "solver/common/error.hpp"
+#include "solver/lbm/lattice_solver.hpp"
+
+namespace rwmi::lbm {
+
+template <class T>
+LatticeSolver<T>::LatticeSolver(const LbmConfig& config)
+    : LbmSolver(config), n_(config.cells), stride_(padded_stride<T>(nodes_)) {
+  params_ = make_collision_params<T>(config);
+  a_.resize(static_cast<std::size_t>(kQ * stride_));
+  if (config.streaming == Streaming::kReference) b_.resize(a_.size());
+  initialise_populations();
+  rebuild_links();
+}
+
+// Equilibrium at rho0 and the initial velocity, first touched with the kernels' row partition
+// (so that the pages end up where the kernels use them).
+template <class T>
+void LatticeSolver<T>::initialise_populations() {
+  const auto& units = config_.units;
+  const Vec3 u0 = Vec3(units.velocity_to_lattice(config_.initial_velocity.x()),
+                       units.velocity_to_lattice(config_.initial_velocity.y()),
+                       units.velocity_to_lattice(config_.initial_velocity.z()));
+  T h[kQ];
+  for (int i = 0; i < kQ; ++i) h[i] = equilibrium_shifted<T>(i, 1.0, u0.x(), u0.y(), u0.z());
+  const index_t rows = static_cast<index_t>(n_[1]) * n_[2], nx = n_[0];
+  detail::chunks(rows, nodes_ < detail::kSerialNodes, [&](index_t r0, index_t r1) {
+    const index_t begin = r0 * nx, end = r1 == rows ? stride_ : r1 * nx;  // pads: last chunk
+    for (int i = 0; i < kQ; ++i) {
+      std::fill(a_.begin() + i * stride_ + begin, a_.begin() + i * stride_ + end, h[i]);
+      if (!b_.empty())
+        std::fill(b_.begin() + i * stride_ + begin, b_.begin() + i * stride_ + end, T(0));
+    }
+  });
+}
+
+template <class T>
+index_t LatticeSolver<T>::neighbour(index_t n, int dx, int dy, int dz) const {
+  using detail::wrap;
+  const index_t nx = n_[0], ny = n_[1];
+  const int i = static_cast<int>(n % nx), j = static_cast<int>((n / nx) % ny),
+            k = static_cast<int>(n / (nx * ny));
+  return wrap(i + dx, n_[0]) + nx * (wrap(j + dy, n_[1]) + ny * wrap(k + dz, n_[2]));
+}
+
+template <class T>
+bool LatticeSolver<T>::crosses_wall(index_t n, int dir) const {
+  const index_t nx = n_[0], ny = n_[1];
+  const int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
+                    static_cast<int>(n / (nx * ny))};
+  for (int a = 0; a < 3; ++a) {
+    const int t = c[a] + kE[dir][a];
+    if (!config_.periodic(a) && (t < 0 || t >= n_[a])) return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------- population access
+
+// Where f_i(n), the input of the next collision, is stored: a[i][n], or after an odd AA step
+// count a[opp i][n - e_i].
+template <class T>
+index_t LatticeSolver<T>::population_slot(int i, index_t n) const {
+  const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
+  return swapped ? kOpp[i] * stride_ + neighbour(n, -kE[i][0], -kE[i][1], -kE[i][2])
+                 : i * stride_ + n;
+}
+
+template <class T>
+double LatticeSolver<T>::population(int i, index_t n) const {
+  return static_cast<double>(a_[population_slot(i, n)]) + kW[i];
+}
+
+template <class T>
+void LatticeSolver<T>::set_population(int i, index_t n, double f) {
+  a_[population_slot(i, n)] = static_cast<T>(f - kW[i]);
+  state_changed();
+}
+
+template <class T>
+void LatticeSolver<T>::compute_moments(std::vector<double>& rho,
+                                       std::array<std::vector<double>, 3>& u) const {
+  rho.resize(nodes_);
+  for (auto& c : u) c.resize(nodes_);
+  for_each_cell(nodes_, [&](index_t n) {
+    if (solid_[n]) {
+      rho[n] = 1.0;
+      u[0][n] = u[1][n] = u[2][n] = 0.0;
+      return;
+    }
+    double r = 0, j[3] = {0, 0, 0};
+    for (int i = 0; i < kQ; ++i) {
+      const double f = population(i, n);
+      r += f;
+      for (int a = 0; a < 3; ++a) j[a] += kE[i][a] * f;
+    }
+    rho[n] = r;
+    for (int a = 0; a < 3; ++a) u[a][n] = (j[a] + 0.5 * force_lb_[a]) / r;
+  });
+}
+
+// Post-collision population f_j^*(y) (shifted) right after the kernel of the given view has
+// run. The incoming f_i(x) lives at a[opp i][x - e_i] after an AA even kernel, else at a[i][x].
+template <class T>
+T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
+  switch (v) {
+    case View::kAaEven:
+      return a_[kOpp[j] * stride_ + y];
+    case View::kAaOdd:
+      return a_[j * stride_ + neighbour(y, kE[j][0], kE[j][1], kE[j][2])];
+    default:
+      return b_[j * stride_ + y];
+  }
+}
+
+// ---------------------------------------------------------------- time step
+
+template <class T>
+void LatticeSolver<T>::step() {
+  const VelocityOut vel = velocity_wanted() ? velocity_output() : VelocityOut{};
+  int bad;
+  if (config_.streaming == Streaming::kReference) {
+    bad = run_reference(vel);
+    apply_links(View::kReference);
+  } else if ((steps_ & 1) == 0) {
+    bad = run_aa_even(vel);
+    apply_links(View::kAaEven);
+  } else {
+    bad = run_aa_odd(vel);
+    apply_links(View::kAaOdd);
+  }
+  if (vel[0]) velocity_written();
+  ++steps_;
+  state_changed();
+  if (bad) raise_guard(bad_cell_);
+}
+
+// Names the failing cell (found inside the kernel) and what is wrong there now.
+template <class T>
+void LatticeSolver<T>::raise_guard(index_t cell) {
+  double rho = 0;
+  Vec3 u = Vec3::Zero();
+  moments(cell, rho, u);
+  const int i = static_cast<int>(cell % n_[0]), j = static_cast<int>((cell / n_[0]) % n_[1]),
+            k = static_cast<int>(cell / (static_cast<index_t>(n_[0]) * n_[1]));
+  const double h = config_.units.dx;
+  const std::string where = "cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                            std::to_string(k) + ") at (" + format_number((i + 0.5) * h) + ", " +
+                            format_number((j + 0.5) * h) + ", " + format_number((k + 0.5) * h) +
+                            ") m from the domain minimum";
+  const double mach = u.norm() / std::sqrt(kCs2);
+  const std::string what = !std::isfinite(rho) || !u.allFinite()
+                               ? "NaN in the fluid state"
+                               : "non-positive density or Mach above numerics.mach_limit = " +
+                                     format_number(config_.mach_limit) +
+                                     " (after the step: density " + format_number(rho) + ", Mach " +
+                                     format_number(mach) + ")";
+  throw NumericalError(steps_, "lbm " + where, what,
+                       "reduce numerics.dt (lower Mach), use numerics.collision = "
+                       "\"regularized\", add numerics.smagorinsky, or refine numerics.dx");
+}
+
+}  // namespace rwmi::lbm
