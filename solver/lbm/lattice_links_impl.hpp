@@ -56,6 +56,7 @@ void LatticeSolver<T>::rebuild_links() {
   // jump between five blocks at every link.
   std::stable_sort(fixed_links_.begin(), fixed_links_.end(),
                    [](const Link& a, const Link& b) { return a.dir < b.dir; });
+  split_plain_links();
   links_ = fixed_links_;
   particle_groups_ = 0;
   group_momentum_.clear();
@@ -170,6 +171,33 @@ void LatticeSolver<T>::set_link_groups(std::vector<LinkGroup> groups) {
   group_momentum_.assign(groups.size(), Vec3::Zero());
 }
 
+// AA path: moves the stationary bounce-back links out of fixed_links_ into the compact copy
+// lists (a link's full record is 72 bytes in double; the copy needs two slots and a key).
+template <class T>
+void LatticeSolver<T>::split_plain_links() {
+  plain_own_.clear();
+  plain_partner_.clear();
+  plain_key_.clear();
+  plain_counts_.fill(0);
+  plain_momentum_.fill(Vec3::Zero());
+  if (config_.streaming != Streaming::kFast) return;
+  std::vector<Link> general;
+  for (const Link& l : fixed_links_) {
+    const bool plain = l.rule == LinkRule::kBounceBack && l.uw[0] == T(0) && l.uw[1] == T(0) &&
+                       l.uw[2] == T(0) && l.group < detail::kFirstParticleGroup;
+    if (!plain) {
+      general.push_back(l);
+      continue;
+    }
+    plain_own_.push_back(kOpp[l.dir] * stride_ + l.node);
+    plain_partner_.push_back(l.dir * stride_ + l.partner);
+    plain_key_.push_back(static_cast<std::uint8_t>(l.group * kQ + l.dir));
+    ++plain_counts_[l.group * kQ + l.dir];
+  }
+  fixed_links_ = std::move(general);
+  plain_values_.resize(plain_own_.size());
+}
+
 // ---------------------------------------------------------------- applying links
 
 // Gather (every rule reads post-collision values only, so all reads precede all writes), then
@@ -198,8 +226,55 @@ void LatticeSolver<T>::apply_links(View view) {
     const std::lock_guard<std::mutex> hold(partial_lock);
     partials.emplace_back(l0, std::move(sum));
   });
-  scatter_links();
+  if (view == View::kReference) {
+    scatter_links();
+  } else {  // all gathers (general, plain) before all scatters
+    apply_plain_links(view == View::kAaEven);
+  }
   add_momentum(partials);
+}
+
+// The compact stationary bounce-back links: f_in = f_d^* (a copy, gathered before any link is
+// scattered), momentum dp = e_d (f_out + f_in) = 2 e_d (f_d^* + w_d) summed per group and
+// direction, per chunk in link order, then over the chunks in order.
+template <class T>
+void LatticeSolver<T>::apply_plain_links(bool even) {
+  constexpr int kKeys = detail::kFirstParticleGroup * kQ;
+  using KeySums = std::pair<index_t, std::array<double, kKeys>>;
+  const index_t count = static_cast<index_t>(plain_own_.size());
+  const index_t* from = even ? plain_own_.data() : plain_partner_.data();
+  const index_t* to = even ? plain_partner_.data() : plain_own_.data();
+  const bool few = count < detail::kSerialLinks;
+  std::mutex lock;
+  std::vector<KeySums> partials;
+  detail::chunks(count, few, [&](index_t l0, index_t l1) {
+    KeySums sums{l0, {}};
+    for (index_t l = l0; l < l1; ++l) {
+      const T fd = a_[from[l]];
+      plain_values_[l] = fd;
+      sums.second[plain_key_[l]] += double(fd);
+    }
+    const std::lock_guard<std::mutex> hold(lock);
+    partials.push_back(sums);
+  });
+  scatter_links();
+  T* a = a_.data();
+  detail::chunks(count, few, [&](index_t l0, index_t l1) {
+    for (index_t l = l0; l < l1; ++l) a[to[l]] = plain_values_[l];
+  });
+  std::sort(partials.begin(), partials.end(),
+            [](const KeySums& x, const KeySums& y) { return x.first < y.first; });
+  std::array<double, kKeys> total{};
+  for (const KeySums& p : partials)
+    for (int k = 0; k < kKeys; ++k) total[k] += p.second[k];
+  plain_momentum_.fill(Vec3::Zero());
+  for (int g = 0; g < detail::kFirstParticleGroup; ++g)
+    for (int d = 1; d < kQ; ++d) {
+      const index_t links = plain_counts_[g * kQ + d];
+      if (links == 0) continue;
+      const double f = 2.0 * (total[g * kQ + d] + links * kW[d]);
+      for (int c = 0; c < 3; ++c) plain_momentum_[g][c] += kE[d][c] * f;
+    }
 }
 
 // Incoming value and slot of links [l0, l1), and their momentum exchange (Wen et al. 2014):
@@ -289,6 +364,7 @@ void LatticeSolver<T>::add_momentum(std::vector<GroupSums>& partials) {
       else
         group_momentum_[g - detail::kFirstParticleGroup] += part.second[g];
     }
+  for (int g = 0; g < detail::kFirstParticleGroup; ++g) wall_momentum_[g] += plain_momentum_[g];
 }
 
 }  // namespace rwmi::lbm

@@ -82,6 +82,8 @@ class LatticeSolver final : public LbmSolver {
   T anti_bounce_back(const Link& k, T fd) const;
   void scatter_links();
   void add_momentum(std::vector<GroupSums>& partials);
+  void split_plain_links();
+  void apply_plain_links(bool even);
 
   // Kernels (lattice_kernels_impl.hpp).
   template <class Kernel>
@@ -112,6 +114,15 @@ class LatticeSolver final : public LbmSolver {
   std::vector<Link> fixed_links_, links_;
   std::vector<T> link_values_;       // incoming value of each link, this step
   std::vector<index_t> link_slots_;  // where it goes in a_
+  // AA path: the stationary halfway bounce-back links (no-slip faces, solid flags) in compact
+  // form -- a pure copy between two slots: after an even kernel a[d][x + e_d] = a[opp d][x],
+  // after an odd one a[opp d][x] = a[d][x + e_d] -- with their group and direction.
+  std::vector<index_t> plain_own_;       // opp(d) * S + x
+  std::vector<index_t> plain_partner_;   // d * S + (x + e_d)
+  std::vector<std::uint8_t> plain_key_;  // group * kQ + d
+  std::vector<T> plain_values_;
+  std::array<index_t, 7 * kQ> plain_counts_{};  // links per key
+  std::array<Vec3, 7> plain_momentum_{};        // per face (0..5) and the solid surface (6)
   int particle_groups_ = 0;
   index_t bad_cell_ = -1;
 };
