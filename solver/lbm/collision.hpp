@@ -24,12 +24,18 @@ struct CollisionParams {
   T u2_limit = 1;            // guard: |u|^2 above this counts as a failure
 };
 
-// Collides one node's 19 shifted populations in place and returns in `u` the node's velocity
-// before the collision (Eq. 15 with Guo's F/2 shift, lattice units). Returns 1 when the node
-// fails the guard (density not positive, |u|^2 above the limit, or NaN), else 0.
-template <Collision kOp, bool kSmagorinsky, class T>
-[[gnu::always_inline]] inline int collide_node(T (&h)[kQ], const CollisionParams<T>& p, T (&u)[3]) {
-  constexpr T c3 = T(3), c45 = T(4.5), c15 = T(1.5);
+// The collision of one node in steps; all always inlined into the kernels' vectorised loops.
+namespace collision_detail {
+
+// Density and Guo-shifted velocity of the node (Eqs. 14-15), from the pair sums.
+template <class T>
+struct NodeMoments {
+  T drho, rho, inv_rho, ux, uy, uz, u2;
+};
+
+template <class T>
+[[gnu::always_inline]] inline NodeMoments<T> moments(const T (&h)[kQ],
+                                                     const CollisionParams<T>& p) {
   T drho = h[0], jx = 0, jy = 0, jz = 0;
 #pragma GCC unroll 9
   for (int q = 0; q < kPairs; ++q) {
@@ -40,101 +46,143 @@ template <Collision kOp, bool kSmagorinsky, class T>
     jy += T(kE[i][1]) * d;
     jz += T(kE[i][2]) * d;
   }
-  const T rho = T(1) + drho, inv_rho = T(1) / rho;
-  T ux = jx + T(0.5) * p.force[0], uy = jy + T(0.5) * p.force[1], uz = jz + T(0.5) * p.force[2];
-  ux *= inv_rho;
-  uy *= inv_rho;
-  uz *= inv_rho;
-  u[0] = ux;
-  u[1] = uy;
-  u[2] = uz;
-  const T u2 = ux * ux + uy * uy + uz * uz;
-  const int bad = !(rho > T(0)) | !(u2 <= p.u2_limit);
+  NodeMoments<T> m;
+  m.drho = drho;
+  m.rho = T(1) + drho;
+  m.inv_rho = T(1) / m.rho;
+  m.ux = (jx + T(0.5) * p.force[0]) * m.inv_rho;
+  m.uy = (jy + T(0.5) * p.force[1]) * m.inv_rho;
+  m.uz = (jz + T(0.5) * p.force[2]) * m.inv_rho;
+  m.u2 = m.ux * m.ux + m.uy * m.uy + m.uz * m.uz;
+  return m;
+}
 
-  // Non-equilibrium second moment Pi^neq = sum e e h - drho cs^2 I - rho u u (regularized and
-  // Smagorinsky only).
-  T pxx = 0, pyy = 0, pzz = 0, pxy = 0, pxz = 0, pyz = 0;
-  constexpr bool kNeedPi = kOp == Collision::kRegularized || kSmagorinsky;
-  if constexpr (kNeedPi) {
-#pragma GCC unroll 9
-    for (int q = 0; q < kPairs; ++q) {
-      const int i = 2 * q + 1;
-      const T s = h[i] + h[i + 1];
-      pxx += T(kE[i][0] * kE[i][0]) * s;
-      pyy += T(kE[i][1] * kE[i][1]) * s;
-      pzz += T(kE[i][2] * kE[i][2]) * s;
-      pxy += T(kE[i][0] * kE[i][1]) * s;
-      pxz += T(kE[i][0] * kE[i][2]) * s;
-      pyz += T(kE[i][1] * kE[i][2]) * s;
-    }
-    const T iso = drho * T(kCs2);
-    pxx -= iso + rho * ux * ux;
-    pyy -= iso + rho * uy * uy;
-    pzz -= iso + rho * uz * uz;
-    pxy -= rho * ux * uy;
-    pxz -= rho * ux * uz;
-    pyz -= rho * uy * uz;
-  }
-  T wp = p.omega_plus, wm = p.omega_minus;
-  if constexpr (kSmagorinsky) {
-    // tau_eff = (tau + sqrt(tau^2 + 18 sqrt2 C^2 |Pi^neq| / rho)) / 2 (Hou et al. 1996).
-    const T q2 = pxx * pxx + pyy * pyy + pzz * pzz + T(2) * (pxy * pxy + pxz * pxz + pyz * pyz);
-    const T tau_eff =
-        T(0.5) *
-        (p.tau + std::sqrt(p.tau * p.tau + p.smagorinsky_factor * std::sqrt(q2) * inv_rho));
-    wp = T(1) / tau_eff;
-    if constexpr (kOp == Collision::kTrt)
-      wm = T(1) / (p.trt_magic / (tau_eff - T(0.5)) + T(0.5));
-    else if constexpr (kOp == Collision::kBgk)
-      wm = wp;
-  }
-  // Guo source factors per part: (1 - omega/2) times the source moments.
-  // (With zero force every source term is an exact +0, so unforced runs are unaffected.)
-  const T fx = p.force[0], fy = p.force[1], fz = p.force[2];
-  const T uf = ux * fx + uy * fy + uz * fz;
-  const T sp = T(1) - T(0.5) * wp, sm = T(1) - T(0.5) * wm;
-  const T rho_u2 = c15 * u2;
+// Non-equilibrium second moment Pi^neq = sum e e h - drho cs^2 I - rho u u.
+template <class T>
+struct Stress {
+  T xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+};
 
-  // Rest population.
-  {
-    constexpr T w = T(kW[0]);
-    const T eq = w * (drho - rho * rho_u2);
-    T out;
-    if constexpr (kOp == Collision::kRegularized) {
-      const T neq = T(-0.5) * w * (pxx + pyy + pzz) * T(3);  // (9/2) w (-cs^2 tr Pi^neq)
-      out = eq + (T(1) - wp) * neq;
-    } else {
-      out = h[0] - wp * (h[0] - eq);
-    }
-    out -= sp * w * c3 * uf;
-    h[0] = out;
-  }
+template <class T>
+[[gnu::always_inline]] inline Stress<T> non_equilibrium_stress(const T (&h)[kQ],
+                                                               const NodeMoments<T>& m) {
+  Stress<T> s;
 #pragma GCC unroll 9
   for (int q = 0; q < kPairs; ++q) {
     const int i = 2 * q + 1;
-    const T w = T(kW[i]);
-    const T ex = T(kE[i][0]), ey = T(kE[i][1]), ez = T(kE[i][2]);
-    const T eu = ex * ux + ey * uy + ez * uz;
-    const T eq_plus = w * (drho + rho * (c45 * eu * eu - rho_u2));
-    const T eq_minus = w * rho * c3 * eu;
-    T plus, minus;
-    if constexpr (kOp == Collision::kRegularized) {
-      const T epe = ex * ex * pxx + ey * ey * pyy + ez * ez * pzz +
-                    T(2) * (ex * ey * pxy + ex * ez * pxz + ey * ez * pyz);
-      const T neq = T(4.5) * w * (epe - T(kCs2) * (pxx + pyy + pzz));
-      plus = eq_plus + (T(1) - wp) * neq;
-      minus = eq_minus;  // antisymmetric non-equilibrium part is a ghost: filtered
-    } else {
-      const T hp = T(0.5) * (h[i] + h[i + 1]), hm = T(0.5) * (h[i] - h[i + 1]);
-      plus = hp - wp * (hp - eq_plus);
-      minus = hm - wm * (hm - eq_minus);
-    }
-    const T ef = ex * fx + ey * fy + ez * fz;
-    plus += sp * w * (T(9) * eu * ef - c3 * uf);
-    minus += sm * w * c3 * ef;
-    h[i] = plus + minus;
-    h[i + 1] = plus - minus;
+    const T sum = h[i] + h[i + 1];
+    s.xx += T(kE[i][0] * kE[i][0]) * sum;
+    s.yy += T(kE[i][1] * kE[i][1]) * sum;
+    s.zz += T(kE[i][2] * kE[i][2]) * sum;
+    s.xy += T(kE[i][0] * kE[i][1]) * sum;
+    s.xz += T(kE[i][0] * kE[i][2]) * sum;
+    s.yz += T(kE[i][1] * kE[i][2]) * sum;
   }
+  const T iso = m.drho * T(kCs2);
+  s.xx -= iso + m.rho * m.ux * m.ux;
+  s.yy -= iso + m.rho * m.uy * m.uy;
+  s.zz -= iso + m.rho * m.uz * m.uz;
+  s.xy -= m.rho * m.ux * m.uy;
+  s.xz -= m.rho * m.ux * m.uz;
+  s.yz -= m.rho * m.uy * m.uz;
+  return s;
+}
+
+// Smagorinsky: tau_eff = (tau + sqrt(tau^2 + 18 sqrt2 C^2 |Pi^neq| / rho)) / 2 (Hou et al.
+// 1996); the antisymmetric rate follows (TRT: same Lambda; BGK: equal).
+template <Collision kOp, class T>
+[[gnu::always_inline]] inline void smagorinsky_rates(const Stress<T>& s, T inv_rho,
+                                                     const CollisionParams<T>& p, T& wp, T& wm) {
+  const T q2 =
+      s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + T(2) * (s.xy * s.xy + s.xz * s.xz + s.yz * s.yz);
+  const T tau_eff =
+      T(0.5) * (p.tau + std::sqrt(p.tau * p.tau + p.smagorinsky_factor * std::sqrt(q2) * inv_rho));
+  wp = T(1) / tau_eff;
+  if constexpr (kOp == Collision::kTrt)
+    wm = T(1) / (p.trt_magic / (tau_eff - T(0.5)) + T(0.5));
+  else if constexpr (kOp == Collision::kBgk)
+    wm = wp;
+}
+
+// Relaxation rates and Guo source factors per part, (1 - omega/2) times the source moments.
+// (With zero force every source term is an exact +0, so unforced runs are unaffected.)
+template <class T>
+struct Relaxation {
+  T wp, wm, sp, sm, fx, fy, fz, uf;
+};
+
+// Rest population h_0^*.
+template <Collision kOp, class T>
+[[gnu::always_inline]] inline T relax_rest(T h0, const NodeMoments<T>& m, const Stress<T>& s,
+                                           const Relaxation<T>& r) {
+  constexpr T w = T(kW[0]);
+  const T eq = w * (m.drho - m.rho * (T(1.5) * m.u2));
+  T out;
+  if constexpr (kOp == Collision::kRegularized) {
+    const T neq = T(-0.5) * w * (s.xx + s.yy + s.zz) * T(3);  // (9/2) w (-cs^2 tr Pi^neq)
+    out = eq + (T(1) - r.wp) * neq;
+  } else {
+    out = h0 - r.wp * (h0 - eq);
+  }
+  return out - r.sp * w * T(3) * r.uf;
+}
+
+// The pair i = 2q+1, i + 1 (opposite directions) by its symmetric and antisymmetric parts.
+template <Collision kOp, class T>
+[[gnu::always_inline]] inline void relax_pair(int i, T& hi, T& hj, const NodeMoments<T>& m,
+                                              const Stress<T>& s, const Relaxation<T>& r) {
+  const T w = T(kW[i]);
+  const T ex = T(kE[i][0]), ey = T(kE[i][1]), ez = T(kE[i][2]);
+  const T eu = ex * m.ux + ey * m.uy + ez * m.uz;
+  const T eq_plus = w * (m.drho + m.rho * (T(4.5) * eu * eu - T(1.5) * m.u2));
+  const T eq_minus = w * m.rho * T(3) * eu;
+  T plus, minus;
+  if constexpr (kOp == Collision::kRegularized) {
+    const T epe = ex * ex * s.xx + ey * ey * s.yy + ez * ez * s.zz +
+                  T(2) * (ex * ey * s.xy + ex * ez * s.xz + ey * ez * s.yz);
+    const T neq = T(4.5) * w * (epe - T(kCs2) * (s.xx + s.yy + s.zz));
+    plus = eq_plus + (T(1) - r.wp) * neq;
+    minus = eq_minus;  // antisymmetric non-equilibrium part is a ghost: filtered
+  } else {
+    const T hp = T(0.5) * (hi + hj), hm = T(0.5) * (hi - hj);
+    plus = hp - r.wp * (hp - eq_plus);
+    minus = hm - r.wm * (hm - eq_minus);
+  }
+  const T ef = ex * r.fx + ey * r.fy + ez * r.fz;
+  plus += r.sp * w * (T(9) * eu * ef - T(3) * r.uf);
+  minus += r.sm * w * T(3) * ef;
+  hi = plus + minus;
+  hj = plus - minus;
+}
+
+}  // namespace collision_detail
+
+// Collides one node's 19 shifted populations in place and returns in `u` the node's velocity
+// before the collision (Eq. 15 with Guo's F/2 shift, lattice units). Returns 1 when the node
+// fails the guard (density not positive, |u|^2 above the limit, or NaN), else 0.
+template <Collision kOp, bool kSmagorinsky, class T>
+[[gnu::always_inline]] inline int collide_node(T (&h)[kQ], const CollisionParams<T>& p, T (&u)[3]) {
+  using namespace collision_detail;
+  const NodeMoments<T> m = moments(h, p);
+  u[0] = m.ux;
+  u[1] = m.uy;
+  u[2] = m.uz;
+  const int bad = !(m.rho > T(0)) | !(m.u2 <= p.u2_limit);
+  Stress<T> s;  // regularized and Smagorinsky only
+  if constexpr (kOp == Collision::kRegularized || kSmagorinsky) s = non_equilibrium_stress(h, m);
+  Relaxation<T> r;
+  r.wp = p.omega_plus;
+  r.wm = p.omega_minus;
+  if constexpr (kSmagorinsky) smagorinsky_rates<kOp>(s, m.inv_rho, p, r.wp, r.wm);
+  r.fx = p.force[0];
+  r.fy = p.force[1];
+  r.fz = p.force[2];
+  r.uf = m.ux * r.fx + m.uy * r.fy + m.uz * r.fz;
+  r.sp = T(1) - T(0.5) * r.wp;
+  r.sm = T(1) - T(0.5) * r.wm;
+  h[0] = relax_rest<kOp>(h[0], m, s, r);
+#pragma GCC unroll 9
+  for (int q = 0; q < kPairs; ++q) relax_pair<kOp>(2 * q + 1, h[2 * q + 1], h[2 * q + 2], m, s, r);
   return bad;
 }
 
