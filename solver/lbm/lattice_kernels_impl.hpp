@@ -3,9 +3,13 @@
 // phases (one vectorised row kernel for both) with the solid-node fix-up, and the two-lattice
 // reference -- each compiled per collision operator, Smagorinsky on/off and velocity output
 // on/off. Included by lattice_solver_{float,double}.cpp only.
+#include <immintrin.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "solver/lbm/lattice_solver.hpp"
 
@@ -81,6 +85,21 @@ template <class T, Collision kOp, bool kSmag, bool kVelocity>
   return {bad, first};
 }
 
+// Copies n floats to dst with non-temporal stores where dst is line-aligned: the velocity
+// field is written once per step and read by the next stage, so streaming it past the caches
+// saves the read-for-ownership of every line (12 of the 24 bytes per node it would cost).
+inline void stream_floats(float* dst, const float* src, int n) {
+  int i = 0;
+#if defined(__AVX512F__)
+  for (; i < n && (reinterpret_cast<std::uintptr_t>(dst + i) & 63) != 0; ++i) dst[i] = src[i];
+  for (; i + 16 <= n; i += 16) _mm512_stream_ps(dst + i, _mm512_loadu_ps(src + i));
+#elif defined(__AVX__)
+  for (; i < n && (reinterpret_cast<std::uintptr_t>(dst + i) & 31) != 0; ++i) dst[i] = src[i];
+  for (; i + 8 <= n; i += 8) _mm256_stream_ps(dst + i, _mm256_loadu_ps(src + i));
+#endif
+  for (; i < n; ++i) dst[i] = src[i];
+}
+
 // Rows [r0, r1) of an AA phase; row_pointers(r, p) sets the 19 pointers of row r. Only the
 // odd phase wraps in x: its two row end nodes use pointers shifted so that the interior's
 // x - e_q becomes wrap(x - e_q) (and x + e_q of the stores wrap(x + e_q)).
@@ -90,12 +109,15 @@ void collide_aa_rows(index_t r0, index_t r1, int nx, const CollisionParams<T>& p
                      GuardTally& tally) {
   long bad = 0;
   index_t first = -1;
+  // With kVelocity the kernel writes the row's velocity to this buffer (in L1), streamed out
+  // after the row.
+  std::vector<float> row_velocity(kVelocity ? 3 * static_cast<std::size_t>(nx) : 0);
   for (index_t r = r0; r < r1; ++r) {
     T* p[kQ];
     row_pointers(r, p);
     float* v[3] = {nullptr, nullptr, nullptr};
     if constexpr (kVelocity)
-      for (int a = 0; a < 3; ++a) v[a] = vel[a] + r * nx;
+      for (int a = 0; a < 3; ++a) v[a] = row_velocity.data() + a * nx;
     auto tally_row = [&](RowGuard g) {
       if (g.bad && first < 0) first = r * nx + g.first_x;
       bad += g.bad;
@@ -111,7 +133,10 @@ void collide_aa_rows(index_t r0, index_t r1, int nx, const CollisionParams<T>& p
         tally_row(collide_row<T, kOp, kSmag, kVelocity>(e, v, x, x + 1, params));
       }
     }
+    if constexpr (kVelocity)
+      for (int a = 0; a < 3; ++a) stream_floats(vel[a] + r * nx, v[a], nx);
   }
+  if constexpr (kVelocity) _mm_sfence();  // the streamed stores before the kernel returns
   tally.report(bad, first);
 }
 
