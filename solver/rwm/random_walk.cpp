@@ -188,8 +188,9 @@ void finish_step(SoluteParticles& p, const LeftCounts& left, SoluteLedger& ledge
     ledger.record_left(f, n);
     total += n;
   }
+  // ledger.present was decremented by record_left; it is compared with the storage size by
+  // SoluteLedger::matches, not copied from it.
   if (total > 0) p.remove_marked();
-  ledger.set_present(p.size());
 }
 
 const NodeGrid* lattice_grid(const VelocitySampler& sampler) {

@@ -24,7 +24,8 @@ struct RandomWalkParams {
 };
 
 // One step for every particle; `step` is the step number that keys the random numbers (use each
-// value once). Updates ledger.left and ledger.present. When particles.tracks_previous(), the
+// value once). Records the exits in the ledger
+// (ledger.left up, ledger.present down). When particles.tracks_previous(), the
 // pre-move positions are left in particles.{x,y,z}_prev (the coupling hook). Counter values
 // with bit 63 set are reserved for other rwm draws (sources), so steps must be < 2^63.
 void random_walk_step(SoluteParticles& particles, const VelocitySampler& sampler,

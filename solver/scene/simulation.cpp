@@ -143,7 +143,6 @@ void Simulation::inject_sources() {
     ledger_.record_injected(added);
     next_id += added;
   }
-  ledger_.set_present(solutes_.size());
 }
 
 const std::vector<double>& Simulation::concentration() {

@@ -283,15 +283,44 @@ TEST(SoluteDomain, RejectsUnpairedPeriodicFacesAndEmptyBoxes) {
   EXPECT_THROW(validate_domain(d), InputError);
 }
 
-TEST(SoluteLedger, BalanceIsAnExactIntegerIdentity) {
+TEST(SoluteLedger, PresentIsCountedFromInjectionsExitsAndRemovals) {
   SoluteLedger l;
   l.record_injected(10);
-  l.set_present(7);
+  EXPECT_EQ(l.present, 10u);
   l.record_left(kXPlus, 2);
-  EXPECT_FALSE(l.balanced());
   l.record_removed(1);
+  EXPECT_EQ(l.present, 7u);
   EXPECT_TRUE(l.balanced());
+  EXPECT_TRUE(l.matches(7));
+  EXPECT_FALSE(l.matches(6));  // one particle more in the ledger than in the storage
   EXPECT_NE(l.summary().find("balanced"), std::string::npos);
+  l.record_removed(8);  // more than present: a bookkeeping bug, reported, present clamped
+  EXPECT_FALSE(l.balanced());
+  EXPECT_EQ(l.present, 0u);
+  EXPECT_NE(l.summary().find("NOT BALANCED"), std::string::npos);
+}
+
+// The storage and the ledger are independent: a particle dropped from the storage without a
+// ledger entry is detected, and the same drop with record_removed is not.
+TEST(SoluteLedger, DetectsAParticleRemovedFromStorageWithoutAnEntry) {
+  const SoluteDomain d = make_box_domain(Vec3(0, 0, 0), Vec3(1, 1, 1), FaceBoundary::kOpen);
+  SoluteParticles p = uniform_cloud(500, d);
+  SoluteLedger ledger;
+  ledger.record_injected(p.size());
+  const RandomWalkParams params{1e-3, 1.0, 11, 0};
+  for (int s = 0; s < 20; ++s) {
+    random_walk_step(p, ZeroFlow{}, d, params, s, ledger);
+    ASSERT_TRUE(ledger.matches(p.size())) << ledger.summary();
+  }
+  ASSERT_GT(ledger.left_total(), 0u);  // particles did leave through the open faces
+  p.mark_for_removal(3);
+  ASSERT_EQ(p.remove_marked(), 1u);
+  EXPECT_FALSE(ledger.matches(p.size())) << "an unrecorded removal went unnoticed";
+  // The next step must not hide it either (present is not re-read from the storage).
+  random_walk_step(p, ZeroFlow{}, d, params, 20, ledger);
+  EXPECT_FALSE(ledger.matches(p.size()));
+  ledger.record_removed(1);
+  EXPECT_TRUE(ledger.matches(p.size())) << ledger.summary();
 }
 
 }  // namespace
