@@ -75,4 +75,8 @@ const char* binning_name(Binning binning) {
   return binning == Binning::kNearestNode ? "nearest" : "cic";
 }
 
+const char* concentration_volume_name(ConcentrationVolume volume) {
+  return volume == ConcentrationVolume::kCell ? "cell" : "fluid";
+}
+
 }  // namespace rwmi::scene

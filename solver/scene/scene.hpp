@@ -74,6 +74,11 @@ struct SourceConfig {
   std::vector<Vec3> positions;  // file: the positions read from it (validated in the domain)
 };
 
+// The volume that divides m_s n_s in the concentration (solute.concentration_volume): the whole
+// node cell, δx³ (paper Eq. 16), or its fluid part, (1 − ε_n) δx³ with ε_n the solid occupation
+// fraction of the cell (solver/coupling/solid_fraction.hpp).
+enum class ConcentrationVolume { kCell, kFluid };
+
 struct SoluteConfig {
   bool enabled = false;            // false when the scene has no solute section / no sources
   double diffusion = 0.0;          // [m^2/s]
@@ -82,6 +87,7 @@ struct SoluteConfig {
   std::vector<SourceConfig> sources;
   std::uint64_t seed = 1;
   Binning binning = Binning::kNearestNode;
+  ConcentrationVolume concentration_volume = ConcentrationVolume::kCell;
   long long particle_count() const;
 };
 
@@ -156,6 +162,7 @@ struct Scene {
 const char* axis_name(int axis);  // "x", "y", "z"
 const char* flow_model_name(FlowModel model);
 const char* source_kind_name(SourceKind kind);
-const char* binning_name(Binning binning);  // "nearest", "cic"
+const char* binning_name(Binning binning);                          // "nearest", "cic"
+const char* concentration_volume_name(ConcentrationVolume volume);  // "cell", "fluid"
 
 }  // namespace rwmi::scene

@@ -122,7 +122,8 @@ SourceConfig read_source(const json& value, const std::string& path, const Domai
 
 SoluteConfig read_solute(const json& value, const DomainConfig& d, const fs::path& base_dir) {
   JsonObject o(value, "solute",
-               {"diffusion", "total_mass", "mass_per_particle", "sources", "seed", "binning"});
+               {"diffusion", "total_mass", "mass_per_particle", "sources", "seed", "binning",
+                "concentration_volume"});
   SoluteConfig s;
   s.enabled = true;
   s.diffusion = o.number("diffusion", Range::non_negative("m^2/s"));
@@ -151,6 +152,10 @@ SoluteConfig read_solute(const json& value, const DomainConfig& d, const fs::pat
   s.binning = o.choice_or("binning", "nearest", {"nearest", "cic"}) == "nearest"
                   ? Binning::kNearestNode
                   : Binning::kCloudInCell;
+  // Eq. 16 divides by the cell volume; "fluid" by its fluid part (1 - eps_n) dx^3.
+  s.concentration_volume = o.choice_or("concentration_volume", "cell", {"cell", "fluid"}) == "cell"
+                               ? ConcentrationVolume::kCell
+                               : ConcentrationVolume::kFluid;
   return s;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// The `solute` section of a scene: diffusion, mass, seed, binning and the sources (point, box,
-// band, sphere, position file), each checked against the domain. docs/scene.md lists every key.
+// The `solute` section of a scene: diffusion, mass, seed, binning, concentration volume and the
+// sources (point, box, band, sphere, position file), each checked against the domain. docs/scene.md
+// lists every key.
 #include <filesystem>
 
 #include <nlohmann/json.hpp>

@@ -30,7 +30,6 @@ json valid_scene() {
   })");
 }
 
-
 InputError error_of_override(const std::string& assignment) {
   json scene = valid_scene();
   try {
@@ -42,7 +41,6 @@ InputError error_of_override(const std::string& assignment) {
   ADD_FAILURE() << "override was accepted: " << assignment;
   return InputError("", "", "");
 }
-
 
 }  // namespace
 
@@ -56,12 +54,19 @@ TEST(SceneParser, ValidSceneAndDefaults) {
   EXPECT_DOUBLE_EQ(s.solute.total_mass, 1.0);  // default total_mass
   EXPECT_DOUBLE_EQ(s.solute.mass_per_particle, 0.01);
   EXPECT_EQ(s.solute.binning, Binning::kNearestNode);
+  EXPECT_EQ(s.solute.concentration_volume, ConcentrationVolume::kCell);
   EXPECT_EQ(s.solute.seed, 1u);
   EXPECT_EQ(s.numerics.steps, 20);
   EXPECT_DOUBLE_EQ(s.numerics.end_time, 20 * 2e-4);
   EXPECT_TRUE(s.output.write_concentration);
   EXPECT_TRUE(s.output.write_velocity);  // a flow is prescribed
   EXPECT_TRUE(s.output.particles_enabled);
+}
+
+TEST(SceneParser, ConcentrationVolumeFluid) {
+  json scene = valid_scene();
+  scene["solute"]["concentration_volume"] = "fluid";
+  EXPECT_EQ(build_scene(scene, ".").solute.concentration_volume, ConcentrationVolume::kFluid);
 }
 
 TEST(SceneParser, EndTimeIsConvertedToSteps) {
@@ -159,6 +164,13 @@ TEST(SceneParser, OutOfRangeNamesTheRange) {
   e = error_of(scene);
   EXPECT_EQ(e.key(), "solute.binning");
   EXPECT_TRUE(contains(e.valid(), "nearest, cic")) << e.what();
+
+  scene = valid_scene();
+  scene["solute"]["concentration_volume"] = "solid";
+  e = error_of(scene);
+  EXPECT_EQ(e.key(), "solute.concentration_volume");
+  EXPECT_TRUE(contains(e.what(), "solid")) << e.what();
+  EXPECT_TRUE(contains(e.valid(), "cell, fluid")) << e.what();
 
   scene = valid_scene();
   scene["domain"]["boundaries"] = "sticky";
