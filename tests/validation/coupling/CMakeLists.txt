@@ -1,0 +1,7 @@
+# Solute-body validation (issue 12, validation 3): a point source near a large sphere vs the
+# method of images, a shell source around a sphere of radius ~ sqrt(2 D t) vs an independent
+# finite-volume reference (radial_reference.cpp, checked on its own by test_radial_reference).
+# Two tiers that differ only in the particle counts (label quick: CI, label full: larger).
+set(COUPLING_VALIDATION_OUTPUT ${CMAKE_CURRENT_SOURCE_DIR}/../rwm/validation_output.cpp)
+rwmi_add_test(test_coupling_reference SOURCES radial_reference.cpp test_radial_reference.cpp
+  DEPS rwmi::common LABELS quick)
