@@ -5,3 +5,12 @@
 set(COUPLING_VALIDATION_OUTPUT ${CMAKE_CURRENT_SOURCE_DIR}/../rwm/validation_output.cpp)
 rwmi_add_test(test_coupling_reference SOURCES radial_reference.cpp test_radial_reference.cpp
   DEPS rwmi::common LABELS quick)
+# The walk with bodies needs the solute-body kernel (solver/coupling/solute_particle.cpp).
+if(EXISTS ${PROJECT_SOURCE_DIR}/solver/coupling/solute_particle.cpp)
+  set(COUPLING_VALIDATION_SOURCES coupled_walk.cpp radial_reference.cpp
+      validate_sphere_images.cpp validate_sphere_shell.cpp ${COUPLING_VALIDATION_OUTPUT})
+  rwmi_add_test(test_coupling_validation_quick SOURCES ${COUPLING_VALIDATION_SOURCES}
+    tier_quick.cpp DEPS rwmi::coupling LABELS quick)
+  rwmi_add_test(test_coupling_validation_full SOURCES ${COUPLING_VALIDATION_SOURCES}
+    tier_full.cpp DEPS rwmi::coupling LABELS full)
+endif()
