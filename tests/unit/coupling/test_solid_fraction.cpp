@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "solver/coupling/solid_fraction.hpp"
@@ -57,6 +58,8 @@ TEST(SolidFraction, SphereVolumeWithinTheSubSamplingBound) {
     solid_fraction(shapes, poses, grid, eps, s);
     const double error = std::abs(total_volume(eps, dx) - exact);
     EXPECT_LE(error, shell_volume(radius, dx / s)) << "s = " << s;
+    std::printf("solid fraction s=%d: |sum eps dx^3 - V| / V = %.2e, bound %.2e\n", s,
+                error / exact, shell_volume(radius, dx / s) / exact);
     for (double e : eps) ASSERT_TRUE(e >= 0.0 && e <= 1.0);
   }
 }
@@ -146,6 +149,10 @@ TEST(SolidFraction, FluidConcentrationOfACloudAroundASphereIsUniform) {
   EXPECT_LT(std::abs(z_sum / cut), 5.0 / std::sqrt(cut));
   EXPECT_NEAR(z2_sum / cut, 1.0, 0.25);
   EXPECT_LT(dilution / cut, 0.8);  // "cell" counts the solid volume too
+  std::printf(
+      "fluid volume: %d cut cells, mean z %.3f (bound %.3f), mean z^2 %.3f, "
+      "mean C_cell / C_uniform %.3f\n",
+      cut, z_sum / cut, 5.0 / std::sqrt(cut), z2_sum / cut, dilution / cut);
 }
 
 }  // namespace
