@@ -1,2 +1,3 @@
 # Joins the physics modules (the only place allowed to include both lbm and rwm headers).
-rwmi_add_module(coupling SOURCES fluid_solute.cpp DEPS rwmi::common rwmi::lbm rwmi::rwm)
+rwmi_add_module(coupling SOURCES fluid_solute.cpp solute_particle.cpp
+  DEPS rwmi::common rwmi::lbm rwmi::rwm rwmi::shape)

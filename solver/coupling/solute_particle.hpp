@@ -15,6 +15,10 @@
 // its pose at t + dt, and the segment between the two body-frame points is classified against
 // the shape (so a particle swept by a moving surface is classified consistently).
 // At the first step, solute particles inside a body are removed and counted in the ledger.
+// Candidates come from a uniform cell list of the bodies' bounding spheres (covering both poses),
+// rebuilt every call; a particle only tests the bodies of the cells its segment touches.
+// Random numbers of the refill: philox_words(seed, id, kRefillStream | step << 4 | attempt), a
+// stream disjoint from the walk's normals (counter = step) and the sources (bit 63).
 #include <cstdint>
 #include <vector>
 
@@ -39,7 +43,11 @@ struct SoluteBodyParams {
   std::uint64_t seed = 0;           // solute.seed
   double surface_tolerance = 1e-3;  // Algorithm 1: |f - 1| < tol
   int max_bisections = 200;         // Algorithm 1: at most this many midpoints
+  int refill_attempts = 8;          // type II: random points tried before the fallback
 };
+
+// Counter bit that marks the refill draws (the walk uses counter = step, sources bit 63).
+inline constexpr std::uint64_t kRefillStream = std::uint64_t{1} << 62;
 
 // Counts of one step (or summed over a run).
 struct SoluteBodyStats {
@@ -48,6 +56,8 @@ struct SoluteBodyStats {
   std::uint64_t outside_inside = 0;        // type IV, reflected
   std::uint64_t returned_to_start = 0;     // type IV whose reflected end was inside a body
   std::uint64_t removed_at_start = 0;      // inside a body at the first step
+  std::uint64_t refill_fallbacks = 0;      // type II placed on the surface (+ epsilon)
+  std::uint64_t left = 0;                  // left through an open face after a reflection
   std::uint64_t bisection_iterations = 0;  // summed over type IV
   int bisection_max = 0;
   void add(const SoluteBodyStats& other);
@@ -67,16 +77,32 @@ class SoluteBodyInteraction {
                               SoluteLedger& ledger) const;
 
   // After random_walk_step of step `step` (particles.tracks_previous(): x_prev holds x_p):
-  // applies cases I-IV between `before` (poses at t) and `after` (poses at t + dt). Throws
-  // NumericalError naming the particle and step when Algorithm 1 does not converge.
-  // Bit-identical for any thread count.
+  // applies cases I-IV between `before` (poses at t) and `after` (poses at t + dt), then the
+  // domain faces again for moved particles (an open face: the particle leaves, ledger.left and
+  // ledger.present updated). Throws NumericalError naming the particle and step when
+  // Algorithm 1 does not converge. Bit-identical for any thread count.
   SoluteBodyStats apply(SoluteParticles& particles, const BodyPoses& before, const BodyPoses& after,
-                        std::uint64_t step) const;
+                        std::uint64_t step, SoluteLedger& ledger) const;
 
   // Whether world point x is inside any body (f > 1) at `poses`.
   bool inside_any(const Vec3& x, const BodyPoses& poses) const;
 
  private:
+  class StepBodies;        // frames at t and t + dt, the cell list of bounding spheres
+  struct ParticleScratch;  // one thread's counts and buffers
+  int first_containing(const StepBodies& bodies, const Vec3& x,
+                       const std::vector<std::uint32_t>& candidates) const;
+  int containing_body(const StepBodies& bodies, const Vec3& x,
+                      std::vector<std::uint32_t>& scratch) const;
+  bool reflect(const StepBodies& bodies, std::size_t b, const Vec3& pb, const Vec3& fb, Vec3& end,
+               SoluteBodyStats& st) const;
+  Vec3 refill(const StepBodies& bodies, std::size_t b, const Vec3& fb, std::uint64_t id,
+              std::uint64_t step, ParticleScratch& work, SoluteBodyStats& st) const;
+  bool classify_and_treat(SoluteParticles& p, std::size_t i, const StepBodies& bodies,
+                          std::uint64_t step, ParticleScratch& work) const;
+  void settle_outside(const StepBodies& bodies, Vec3& end, ParticleScratch& work) const;
+  void apply_faces(SoluteParticles& p, std::size_t i, ParticleScratch& work) const;
+
   const std::vector<Metaball>& shapes_;
   SoluteDomain domain_;
   SoluteBodyParams params_;

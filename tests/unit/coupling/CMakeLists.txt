@@ -1,1 +1,5 @@
 rwmi_add_test(test_coupling SOURCES test_fluid_solute.cpp DEPS rwmi::coupling LABELS unit)
+rwmi_add_test(coupling_test_solute_particle SOURCES test_solute_particle.cpp
+  DEPS rwmi::coupling LABELS unit)
+target_compile_definitions(coupling_test_solute_particle PRIVATE
+  RWMI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

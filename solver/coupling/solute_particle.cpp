@@ -1,0 +1,444 @@
+#include "solver/coupling/solute_particle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include "solver/common/error.hpp"
+#include "solver/common/parallel.hpp"
+#include "solver/common/rng.hpp"
+#include "solver/rwm/random_walk.hpp"
+
+namespace rwmi::coupling {
+
+void SoluteBodyStats::add(const SoluteBodyStats& o) {
+  inside_inside += o.inside_inside;
+  inside_outside += o.inside_outside;
+  outside_inside += o.outside_inside;
+  returned_to_start += o.returned_to_start;
+  removed_at_start += o.removed_at_start;
+  refill_fallbacks += o.refill_fallbacks;
+  left += o.left;
+  bisection_iterations += o.bisection_iterations;
+  bisection_max = std::max(bisection_max, o.bisection_max);
+}
+
+double SoluteBodyStats::mean_bisections() const {
+  return outside_inside ? static_cast<double>(bisection_iterations) / outside_inside : 0.0;
+}
+
+namespace {
+
+// One body at one instant: world -> body frame as x_b = R^T (x - position).
+struct BodyFrame {
+  Mat3 to_body;  // R^T
+  Vec3 position;
+  Mat3 to_world;  // R
+  Vec3 body(const Vec3& x) const { return to_body * (x - position); }
+  Vec3 world(const Vec3& b) const { return position + to_world * b; }
+};
+
+BodyFrame frame_of(const Pose& pose) {
+  const Mat3 r = pose.rotation();
+  return {r.transpose(), pose.position, r};
+}
+
+// Distance from point c to the segment a -> b.
+double segment_distance(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d - c).norm();
+}
+
+// f > 1 at body-frame point x, after the bounding-sphere reject.
+bool inside_shape(const Metaball& m, const Vec3& x) {
+  if ((x - m.bounding_centre()).squaredNorm() > m.bounding_radius() * m.bounding_radius())
+    return false;
+  return m.value(x) > 1.0;
+}
+
+// The surface point reached from body-frame point x (inside) by pushing out along grad f
+// (project_to_surface). Should that not converge (a start very near a control point), the
+// crossing on the ray from the bounding centre through x to the bounding sphere (outside for
+// certain) instead.
+SurfaceProjection surface_point(const Metaball& m, const Vec3& x) {
+  SurfaceProjection s = m.project_to_surface(x, 1e-10, 200);
+  if (s.converged && s.gradient.squaredNorm() > 0.0) return s;
+  const Vec3 c = m.bounding_centre();
+  const Vec3 dir = (x - c).squaredNorm() > 0.0 ? (x - c).normalized() : Vec3::UnitX();
+  const SurfaceCrossing cross = m.crossing_bisection(c + 1.01 * m.bounding_radius() * dir, x, 1e-9);
+  s.point = cross.point;
+  const ValueGradient vg = m.value_gradient(s.point);
+  s.value = vg.value;
+  s.gradient = vg.gradient;
+  s.converged = cross.found;
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The bodies of one step: frames at t and t + dt and a uniform cell list of bounding spheres
+// that cover both poses (centre halfway, radius R + half the displacement).
+
+class SoluteBodyInteraction::StepBodies {
+ public:
+  StepBodies(const std::vector<Metaball>& shapes, const BodyPoses& before, const BodyPoses& after)
+      : shapes_(shapes) {
+    const std::size_t n = after.size();
+    before_.reserve(n);
+    after_.reserve(n);
+    shape_.reserve(n);
+    for (std::size_t b = 0; b < n; ++b) {
+      before_.push_back(frame_of(before.pose[b]));
+      after_.push_back(frame_of(after.pose[b]));
+      shape_.push_back(&shapes.at(static_cast<std::size_t>(after.shape[b])));
+      moved_.push_back(before.pose[b].position != after.pose[b].position ||
+                       before.pose[b].orientation.coeffs() != after.pose[b].orientation.coeffs());
+    }
+    build_cells(before, after);
+  }
+
+  std::size_t size() const { return shape_.size(); }
+  const Metaball& shape(std::size_t b) const { return *shape_[b]; }
+  const BodyFrame& before(std::size_t b) const { return before_[b]; }
+  const BodyFrame& after(std::size_t b) const { return after_[b]; }
+  bool moved(std::size_t b) const { return moved_[b] != 0; }
+
+  // Body indices (ascending, unique) whose covering sphere may meet the box [lo, hi].
+  void candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    if (size() == 0) return;
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      const double l = (lo[a] - origin_[a]) * inv_cell_, h = (hi[a] - origin_[a]) * inv_cell_;
+      if (!(h >= 0.0) || !(l < dims_[a])) return;  // outside the grid (or NaN)
+      c0[a] = std::max(0, static_cast<int>(std::floor(l)));
+      c1[a] = std::min(dims_[a] - 1, static_cast<int>(std::floor(h)));
+    }
+    for (int k = c0[2]; k <= c1[2]; ++k)
+      for (int j = c0[1]; j <= c1[1]; ++j)
+        for (int i = c0[0]; i <= c1[0]; ++i) {
+          const std::size_t c = i + static_cast<std::size_t>(dims_[0]) * (j + dims_[1] * k);
+          out.insert(out.end(), items_.begin() + start_[c], items_.begin() + start_[c + 1]);
+        }
+    if (c0[0] != c1[0] || c0[1] != c1[1] || c0[2] != c1[2]) {
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    }
+  }
+
+ private:
+  void build_cells(const BodyPoses& before, const BodyPoses& after);
+
+  const std::vector<Metaball>& shapes_;
+  std::vector<BodyFrame> before_, after_;
+  std::vector<const Metaball*> shape_;
+  std::vector<std::uint8_t> moved_;
+  Vec3 origin_ = Vec3::Zero();
+  double inv_cell_ = 1.0;
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_, items_;  // CSR: cell c holds items_[start_[c], start_[c+1])
+};
+
+void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
+                                                    const BodyPoses& after) {
+  const std::size_t n = size();
+  std::vector<Vec3> centre(n);
+  std::vector<double> radius(n);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  double cell = 0.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    const Vec3 c0 = before.pose[b].to_world(shape(b).bounding_centre());
+    const Vec3 c1 = after.pose[b].to_world(shape(b).bounding_centre());
+    centre[b] = 0.5 * (c0 + c1);
+    radius[b] = shape(b).bounding_radius() + 0.5 * (c1 - c0).norm();
+    lo = lo.cwiseMin(centre[b] - Vec3::Constant(radius[b]));
+    hi = hi.cwiseMax(centre[b] + Vec3::Constant(radius[b]));
+    cell = std::max(cell, 2.0 * radius[b]);
+  }
+  if (n == 0) return;
+  // Cells about one covering sphere wide (each body in at most 8 cells), at most 2^21 cells.
+  const Vec3 extent = hi - lo;
+  while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 21)) cell *= 2;
+  origin_ = lo;
+  inv_cell_ = 1.0 / cell;
+  for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
+  const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  start_.assign(cells + 1, 0);
+  auto for_cells = [&](std::size_t b, auto&& visit) {
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = std::clamp(static_cast<int>((centre[b][a] - radius[b] - lo[a]) * inv_cell_), 0,
+                         dims_[a] - 1);
+      c1[a] = std::clamp(static_cast<int>((centre[b][a] + radius[b] - lo[a]) * inv_cell_), 0,
+                         dims_[a] - 1);
+    }
+    for (int k = c0[2]; k <= c1[2]; ++k)
+      for (int j = c0[1]; j <= c1[1]; ++j)
+        for (int i = c0[0]; i <= c1[0]; ++i)
+          visit(i + static_cast<std::size_t>(dims_[0]) * (j + dims_[1] * k));
+  };
+  for (std::size_t b = 0; b < n; ++b) for_cells(b, [&](std::size_t c) { ++start_[c + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(start_[cells]);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t b = 0; b < n; ++b)  // ascending b: each cell's list is sorted
+    for_cells(b, [&](std::size_t c) { items_[fill[c]++] = static_cast<std::uint32_t>(b); });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-particle work.
+
+namespace {
+
+// Smallest-distance periodic image of x_f relative to x_p on periodic axes (the walk wraps x_f
+// into the box; the segment must be the step actually taken).
+Vec3 unwrapped_end(const Vec3& xp, Vec3 xf, const SoluteDomain& domain) {
+  for (int a = 0; a < 3; ++a) {
+    if (!domain.periodic(a)) continue;
+    const double length = domain.hi[a] - domain.lo[a];
+    if (xf[a] - xp[a] > 0.5 * length) xf[a] -= length;
+    if (xp[a] - xf[a] > 0.5 * length) xf[a] += length;
+  }
+  return xf;
+}
+
+}  // namespace
+
+struct SoluteBodyInteraction::ParticleScratch {
+  SoluteBodyStats stats;
+  std::vector<std::uint32_t> candidates, inside;
+  std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
+  std::int64_t failed = -1;  // first particle index whose bisection failed
+};
+
+SoluteBodyInteraction::SoluteBodyInteraction(const std::vector<Metaball>& shapes,
+                                             const SoluteDomain& domain,
+                                             const SoluteBodyParams& params)
+    : shapes_(shapes), domain_(domain), params_(params) {}
+
+// First body (ascending index) among `candidates` containing world point x at the after poses;
+// -1 if none.
+int SoluteBodyInteraction::first_containing(const StepBodies& bodies, const Vec3& x,
+                                            const std::vector<std::uint32_t>& candidates) const {
+  for (const std::uint32_t b : candidates)
+    if (inside_shape(bodies.shape(b), bodies.after(b).body(x))) return static_cast<int>(b);
+  return -1;
+}
+
+int SoluteBodyInteraction::containing_body(const StepBodies& bodies, const Vec3& x,
+                                           std::vector<std::uint32_t>& scratch) const {
+  bodies.candidates(x, x, scratch);
+  return first_containing(bodies, x, scratch);
+}
+
+// Type IV: Algorithm 1 in body b's frame (x_p mapped with the pose at t, x_f with the pose at
+// t + dt), Algorithm 2 with the unit normal (Eqs. 18-22). Returns false if the bisection failed.
+bool SoluteBodyInteraction::reflect(const StepBodies& bodies, std::size_t b, const Vec3& pb,
+                                    const Vec3& fb, Vec3& end, SoluteBodyStats& st) const {
+  const Metaball& m = bodies.shape(b);
+  const SurfaceCrossing c =
+      m.crossing_bisection(pb, fb, params_.surface_tolerance, params_.max_bisections);
+  st.bisection_iterations += static_cast<std::uint64_t>(c.iterations);
+  st.bisection_max = std::max(st.bisection_max, c.iterations);
+  if (!c.found) return false;
+  const Vec3 n = m.gradient(c.point).normalized();  // Eq. 21, normalised
+  const Vec3 ti = fb - c.point;                     // Eq. 20
+  const Vec3 tr = ti - 2.0 * ti.dot(n) * n;         // Eq. 22
+  end = bodies.after(b).world(c.point + tr);
+  return true;
+}
+
+// Type II: push x_f out along grad f to the surface of body b, then a uniform random point of the
+// ball of radius sqrt(2 D dt) around the surface point, on its outer side (an offset pointing
+// into the body is mirrored about the tangent plane), outside every body. Up to refill_attempts
+// draws (counter kRefillStream | step << 4 | attempt); if all fail (D = 0, or a point surrounded
+// by other bodies), the surface point pushed out by epsilon = 1e-6 bounding radii along the
+// outward normal.
+Vec3 SoluteBodyInteraction::refill(const StepBodies& bodies, std::size_t b, const Vec3& fb,
+                                   std::uint64_t id, std::uint64_t step, ParticleScratch& work,
+                                   SoluteBodyStats& st) const {
+  const Metaball& m = bodies.shape(b);
+  const SurfaceProjection s = surface_point(m, fb);
+  const Vec3 outward = bodies.after(b).to_world * (-s.gradient.normalized());
+  const Vec3 surface = bodies.after(b).world(s.point);
+  const double radius = std::sqrt(2.0 * params_.diffusion * params_.dt);
+  constexpr double kTwoPi = 6.283185307179586;
+  if (radius > 0.0) {
+    for (int attempt = 0; attempt < params_.refill_attempts; ++attempt) {
+      const auto w = philox_words(
+          params_.seed, id, kRefillStream | (step << 4) | static_cast<std::uint64_t>(attempt));
+      const double r = radius * std::cbrt(unit_open_closed(w[0]));
+      const double cos_theta = 2.0 * unit_closed_open(w[1]) - 1.0;
+      const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+      const double phi = kTwoPi * unit_closed_open(w[2]);
+      Vec3 offset(r * sin_theta * std::cos(phi), r * sin_theta * std::sin(phi), r * cos_theta);
+      const double normal_part = offset.dot(outward);
+      if (normal_part < 0.0) offset -= 2.0 * normal_part * outward;
+      const Vec3 q = surface + offset;
+      if (containing_body(bodies, q, work.inside) < 0) return q;
+    }
+  }
+  ++st.refill_fallbacks;
+  return surface + 1e-6 * m.bounding_radius() * outward;
+}
+
+// Cases I-IV for particle i; returns true when the particle moved (so the faces apply again).
+bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i,
+                                               const StepBodies& bodies, std::uint64_t step,
+                                               ParticleScratch& work) const {
+  const Vec3 xp(p.x_prev[i], p.y_prev[i], p.z_prev[i]);
+  const Vec3 xf_stored = p.position(i);
+  const Vec3 xf = unwrapped_end(xp, xf_stored, domain_);
+  bodies.candidates(xp.cwiseMin(xf), xp.cwiseMax(xf), work.candidates);
+  int hit = -1;
+  bool hit_start_inside = false, any_start_inside = false;
+  Vec3 hit_pb, hit_fb;
+  for (const std::uint32_t b : work.candidates) {
+    const Metaball& m = bodies.shape(b);
+    const Vec3 pb = bodies.before(b).body(xp), fb = bodies.after(b).body(xf);
+    if (segment_distance(pb, fb, m.bounding_centre()) > m.bounding_radius()) continue;
+    // Inside at the present step: x_p in the body at t, or swept over by the body (x_p in the
+    // body at t + dt); the latter makes a moving body's swept particles type II or III.
+    const bool start_inside =
+        m.value(pb) > 1.0 || (bodies.moved(b) && inside_shape(m, bodies.after(b).body(xp)));
+    any_start_inside |= start_inside;
+    if (hit < 0 && m.value(fb) > 1.0) {
+      hit = static_cast<int>(b);
+      hit_start_inside = start_inside;
+      hit_pb = pb;
+      hit_fb = fb;
+    }
+  }
+  SoluteBodyStats& st = work.stats;
+  if (hit < 0) {
+    if (any_start_inside) ++st.inside_outside;  // type III (type I otherwise): free
+    return false;
+  }
+  Vec3 end;
+  if (hit_start_inside) {  // type II
+    ++st.inside_inside;
+    end = refill(bodies, hit, hit_fb, p.id[i], step, work, st);
+  } else {  // type IV
+    ++st.outside_inside;
+    if (!reflect(bodies, hit, hit_pb, hit_fb, end, st)) {
+      if (work.failed < 0) work.failed = static_cast<std::int64_t>(i);
+      return false;
+    }
+    if (containing_body(bodies, end, work.inside) >= 0) {
+      ++st.returned_to_start;
+      end = xp;
+      // A moving body may have swept over x_p meanwhile: push out of it like type II.
+      const int sweeper = containing_body(bodies, end, work.inside);
+      if (sweeper >= 0)
+        end = refill(bodies, sweeper, bodies.after(sweeper).body(end), p.id[i], step, work, st);
+    }
+  }
+  settle_outside(bodies, end, work);
+  p.x[i] = end.x();
+  p.y[i] = end.y();
+  p.z[i] = end.z();
+  return true;
+}
+
+// Guard: a refilled or returned point that still lies in some body (narrow gaps, a fallback
+// pushed into a neighbour) is pushed out of that body to its surface + epsilon, a bounded
+// number of times.
+void SoluteBodyInteraction::settle_outside(const StepBodies& bodies, Vec3& end,
+                                           ParticleScratch& work) const {
+  for (int round = 0; round < 8; ++round) {
+    const int b = containing_body(bodies, end, work.inside);
+    if (b < 0) return;
+    const Metaball& m = bodies.shape(b);
+    const SurfaceProjection s = surface_point(m, bodies.after(b).body(end));
+    const Vec3 outward = -s.gradient.normalized();
+    end = bodies.after(b).world(s.point + 1e-6 * m.bounding_radius() * outward);
+    ++work.stats.refill_fallbacks;
+  }
+}
+
+// Domain faces for a moved particle (rwm's apply_axis_boundary); an open face removes it.
+void SoluteBodyInteraction::apply_faces(SoluteParticles& p, std::size_t i,
+                                        ParticleScratch& work) const {
+  double* coord[3] = {&p.x[i], &p.y[i], &p.z[i]};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int face = apply_axis_boundary(*coord[axis], axis, domain_);
+    if (face >= 0) {
+      p.mark_for_removal(i);
+      ++work.left[face];
+      ++work.stats.left;
+      return;
+    }
+  }
+}
+
+SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const BodyPoses& before,
+                                             const BodyPoses& after, std::uint64_t step,
+                                             SoluteLedger& ledger) const {
+  SoluteBodyStats total;
+  if (after.size() == 0 || particles.empty()) return total;
+  if (!particles.tracks_previous() || particles.x_prev.size() != particles.size())
+    throw std::logic_error("SoluteBodyInteraction::apply needs particles.track_previous(true)");
+  const StepBodies bodies(shapes_, before, after);
+  std::mutex merge;
+  std::int64_t failed = -1;
+  std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
+  for_each_chunk(static_cast<index_t>(particles.size()), [&](index_t begin, index_t end) {
+    ParticleScratch work;
+    for (index_t i = begin; i < end; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (classify_and_treat(particles, k, bodies, step, work)) apply_faces(particles, k, work);
+    }
+    // Integer sums and maxima: the merge order does not change the result.
+    const std::lock_guard<std::mutex> lock(merge);
+    total.add(work.stats);
+    for (int f = 0; f < 6; ++f) left[f] += work.left[f];
+    if (work.failed >= 0 && (failed < 0 || work.failed < failed)) failed = work.failed;
+  });
+  if (failed >= 0)
+    throw NumericalError(static_cast<long>(step),
+                         "solute particle id " + std::to_string(particles.id[failed]),
+                         "Algorithm 1 (bisection) did not reach |f - 1| < " +
+                             format_number(params_.surface_tolerance) + " within " +
+                             std::to_string(params_.max_bisections) + " iterations",
+                         "lower numerics.dt, or check the particle shapes");
+  if (total.left > 0) {
+    particles.remove_marked();
+    for (int f = 0; f < 6; ++f) ledger.record_left(f, left[f]);
+    ledger.present -= total.left;
+  }
+  return total;
+}
+
+std::uint64_t SoluteBodyInteraction::remove_inside(SoluteParticles& particles, const BodyPoses& now,
+                                                   SoluteLedger& ledger) const {
+  if (now.size() == 0 || particles.empty()) return 0;
+  const StepBodies bodies(shapes_, now, now);
+  const auto n = static_cast<index_t>(particles.size());
+  std::vector<std::uint8_t> inside(particles.size(), 0);
+  for_each_chunk(n, [&](index_t begin, index_t end) {
+    std::vector<std::uint32_t> scratch;
+    for (index_t i = begin; i < end; ++i)
+      inside[i] = containing_body(bodies, particles.position(i), scratch) >= 0;
+  });
+  std::vector<bool> keep(particles.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = !inside[i];
+  const std::uint64_t removed = particles.remove_if_not(keep);
+  ledger.record_removed(removed);
+  ledger.present -= removed;
+  return removed;
+}
+
+bool SoluteBodyInteraction::inside_any(const Vec3& x, const BodyPoses& poses) const {
+  for (std::size_t b = 0; b < poses.size(); ++b) {
+    const Metaball& m = shapes_.at(static_cast<std::size_t>(poses.shape[b]));
+    if (m.value(poses.pose[b].to_body(x)) > 1.0) return true;
+  }
+  return false;
+}
+
+}  // namespace rwmi::coupling
