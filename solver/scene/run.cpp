@@ -135,6 +135,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   summary.solute_steps = sim.solute_steps();
   summary.ledger = sim.ledger();
   summary.bodies = final_body_totals(sim);
+  if (const auto* s = sim.solute_body_stats()) summary.solute_bodies = *s;
   summary.stages = sim.stages();
   summary.wall_s = total.seconds();
   io::write_text_atomically(dir / "summary.json", summary.to_json().dump(2) + "\n");

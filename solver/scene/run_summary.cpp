@@ -59,6 +59,33 @@ nlohmann::json ledger_json(const SoluteLedger& ledger) {
           {"balanced", ledger.balanced()}};
 }
 
+std::string solute_body_text(const coupling::SoluteBodyStats& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "solute at bodies: type II (refilled) %llu, type III %llu, type IV (reflected) "
+                "%llu, returned to start %llu, removed at start %llu, bisections mean %.2f max "
+                "%d\n",
+                static_cast<unsigned long long>(s.inside_inside),
+                static_cast<unsigned long long>(s.inside_outside),
+                static_cast<unsigned long long>(s.outside_inside),
+                static_cast<unsigned long long>(s.returned_to_start),
+                static_cast<unsigned long long>(s.removed_at_start), s.mean_bisections(),
+                s.bisection_max);
+  return line;
+}
+
+nlohmann::json solute_body_json(const coupling::SoluteBodyStats& s) {
+  return {{"type_II_refilled", s.inside_inside},
+          {"type_III", s.inside_outside},
+          {"type_IV_reflected", s.outside_inside},
+          {"returned_to_start", s.returned_to_start},
+          {"removed_at_start", s.removed_at_start},
+          {"refill_fallbacks", s.refill_fallbacks},
+          {"left_after_reflection", s.left},
+          {"bisection_iterations_mean", s.mean_bisections()},
+          {"bisection_iterations_max", s.bisection_max}};
+}
+
 }  // namespace
 
 double RunSummary::solute_steps_per_s() const {
@@ -74,6 +101,7 @@ std::string RunSummary::text() const {
                 solute_steps_per_s() / 1e6, threads, outputs);
   std::string out = line + stages.text(wall_s);
   if (bodies) out += body_text(*bodies, stages.seconds("dem"));
+  if (solute_bodies) out += solute_body_text(*solute_bodies);
   if (frames > 0) {
     std::snprintf(line, sizeof line, "snapshots: %lld frame(s)%s%s\n", frames,
                   movie.empty() ? "" : ", movie ", movie.c_str());
@@ -96,6 +124,7 @@ nlohmann::json RunSummary::to_json() const {
                         {"output_steps", outputs},
                         {"ledger", ledger_json(ledger)}};
   if (bodies) out["bodies"] = body_json(*bodies, stages.seconds("dem"));
+  if (solute_bodies) out["solute_bodies"] = solute_body_json(*solute_bodies);
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/coupling/solute_particle.hpp"
 #include "solver/rwm/solute_ledger.hpp"
 #include "solver/scene/stage_table.hpp"
 
@@ -36,6 +37,8 @@ struct RunSummary {
   int threads = 1;
   SoluteLedger ledger;
   std::optional<BodyTotals> bodies;
+  // Solute-body interaction counts (scenes with solute and bodies; paper Fig. 2 cases).
+  std::optional<coupling::SoluteBodyStats> solute_bodies;
 
   double solute_steps_per_s() const;  // per second of the solute stage
   double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0; }

@@ -220,15 +220,12 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   return out;
 }
 
-// Metaball particles run dry or in a quiescent fluid (buoyancy) in this version: the
-// fluid-particle and solute-particle couplings (paper §2.4) are not built yet, so a scene that
-// would need them is refused rather than run with particles the fluid and solute cannot see.
+// Metaball particles run dry or in a quiescent fluid (buoyancy) in this version, with or without
+// solute (the solute-particle coupling, paper §2.4.2): the fluid-particle coupling (§2.4.3) is
+// not built yet, so a flowing fluid with particles is refused rather than run with particles the
+// fluid cannot see.
 void check_particle_combination(const Scene& scene) {
   if (!scene.particles.enabled) return;
-  if (scene.solute.enabled)
-    throw InputError("particles", "a particles section together with a solute section",
-                     "particles without solute: the solute-particle coupling (paper §2.4, cases "
-                     "I-IV) is not part of this version of rwmi");
   if (scene.fluid.model != FlowModel::kZero)
     throw InputError("fluid.model", std::string("\"") + flow_model_name(scene.fluid.model) + "\"",
                      "\"zero\" with particles: the fluid-particle coupling (paper §2.4) is not "

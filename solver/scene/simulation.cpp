@@ -51,7 +51,38 @@ Simulation::Simulation(const Scene& scene)
     body_totals_.bodies = dem_->bodies().size();
   }
   inject_sources();
+  setup_solute_bodies();
   add_stages();
+}
+
+// Solute and bodies: the solute-body interaction (paper §2.4.2). The walk keeps x_p for it;
+// solute found inside a body before the first step is removed and counted.
+void Simulation::setup_solute_bodies() {
+  if (!scene_.solute.enabled || !dem_ || dem_->bodies().size() == 0) return;
+  for (const ParticleShapeConfig& s : scene_.particles.shapes) body_shapes_.push_back(s.shape);
+  coupling::SoluteBodyParams params;
+  params.diffusion = scene_.solute.diffusion;
+  params.dt = scene_.numerics.dt;
+  params.seed = scene_.solute.seed;
+  solute_bodies_ =
+      std::make_unique<coupling::SoluteBodyInteraction>(body_shapes_, domain_, params);
+  solutes_.track_previous(true);
+  poses_before_ = body_poses();
+  solute_body_stats_.removed_at_start =
+      solute_bodies_->remove_inside(solutes_, poses_before_, ledger_);
+}
+
+coupling::BodyPoses Simulation::body_poses() const {
+  coupling::BodyPoses poses;
+  if (!dem_) return poses;
+  const std::size_t n = dem_->bodies().size();
+  poses.pose.resize(n);
+  poses.shape.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    poses.pose[i] = dem_->shape_frame_pose(i);
+    poses.shape[i] = dem_->bodies().shape[i];
+  }
+  return poses;
 }
 
 // The stages the scene needs, in the order of DESIGN.md; the others stay out of the table.
@@ -90,6 +121,7 @@ void Simulation::step_fluid() {
 void Simulation::apply_hydrodynamic_forces() {}
 
 void Simulation::step_bodies() {
+  if (solute_bodies_) poses_before_ = body_poses();  // the poses at t, for the solute stage
   const long long n = scene_.particles.sub_steps;
   for (long long s = 0; s < n; ++s) {
     dem_->step();
@@ -108,7 +140,11 @@ void Simulation::update_moving_boundaries() {}
 
 void Simulation::step_solute() {
   solute_steps_ += static_cast<double>(solutes_.size());
-  random_walk_step(solutes_, sampler_, domain_, walk_, static_cast<std::uint64_t>(step_), ledger_);
+  const auto step = static_cast<std::uint64_t>(step_);
+  random_walk_step(solutes_, sampler_, domain_, walk_, step, ledger_);
+  if (solute_bodies_)
+    solute_body_stats_.add(
+        solute_bodies_->apply(solutes_, poses_before_, body_poses(), step, ledger_));
 }
 
 FluidFields Simulation::fluid_fields() {

@@ -4,13 +4,16 @@
 //   2. hydrodynamic     coupling: force and torque on each body (§2.4.3; issue 11)
 //   3. dem              the DEM sub-steps (§2.2)
 //   4. moving boundary  coupling: re-classify swept nodes, links, refill (Eqs. 26-27; issue 11)
-//   5. solute           rwm: move the solute (Eq. 2), domain faces, ledger
+//   5. solute           rwm: move the solute (Eq. 2), domain faces, ledger; with bodies the
+//                       solute-body interaction (coupling, §2.4.2: cases I-IV of Fig. 2) between
+//                       the body poses before and after stage 3
 // A stage runs only when the scene needs it (no lbm for a prescribed flow, no dem without
 // bodies, no solute step without solute) and times itself into one table. Outputs and
 // observers (stage 6) are driven by run_scene (solver/scene/run.hpp).
 #include <memory>
 #include <vector>
 
+#include "solver/coupling/solute_particle.hpp"
 #include "solver/dem/dem_system.hpp"
 #include "solver/lbm/lbm_solver.hpp"
 #include "solver/rwm/node_grid.hpp"
@@ -46,6 +49,12 @@ class Simulation {
   double time() const { return static_cast<double>(step_) * scene_.numerics.dt; }
   // Sum over the steps so far of the solute particles moved.
   double solute_steps() const { return solute_steps_; }
+  // The solute-body counts so far (null unless the scene has both solute and bodies).
+  const coupling::SoluteBodyStats* solute_body_stats() const {
+    return solute_bodies_ ? &solute_body_stats_ : nullptr;
+  }
+  // The bodies' shape-file frame poses now (empty without bodies).
+  coupling::BodyPoses body_poses() const;
 
   // The stage table: the time step's stages; the run adds its output and observer rows.
   const StageTable& stages() const { return stages_; }
@@ -71,6 +80,7 @@ class Simulation {
   void update_moving_boundaries();
   void step_solute();
   void inject_sources();
+  void setup_solute_bodies();
   void check_solutes() const;
   void check_bodies() const;
 
@@ -85,6 +95,10 @@ class Simulation {
   SoluteParticles solutes_;
   SoluteLedger ledger_;
   double solute_steps_ = 0.0;
+  std::vector<Metaball> body_shapes_;  // shape-file frame, SI, one per scene shape
+  std::unique_ptr<coupling::SoluteBodyInteraction> solute_bodies_;
+  coupling::BodyPoses poses_before_;  // at the start of the step (before stage 3)
+  coupling::SoluteBodyStats solute_body_stats_;
   std::vector<double> concentration_;
   long long binned_step_ = -1;
   StageTable stages_;

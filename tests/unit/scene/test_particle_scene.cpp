@@ -132,7 +132,7 @@ TEST(ParticleScene, DemKeysAndCouplingsNeedTheirSections) {
   scene = particle_scene();
   scene["solute"] = json::parse(R"({"diffusion": 1e-9, "sources": [
       {"type": "point", "position": [0.02, 0.02, 0.07], "count": 10}]})");
-  EXPECT_EQ(error_of(scene).key(), "particles");
+  EXPECT_TRUE(build_scene(scene, ".").solute.enabled);  // solute-particle coupling (issue 12)
 
   scene = particle_scene();
   scene["fluid"] = {{"model", "constant"}, {"velocity", {0.01, 0, 0}}};
