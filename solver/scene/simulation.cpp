@@ -64,8 +64,7 @@ void Simulation::setup_solute_bodies() {
   params.diffusion = scene_.solute.diffusion;
   params.dt = scene_.numerics.dt;
   params.seed = scene_.solute.seed;
-  solute_bodies_ =
-      std::make_unique<coupling::SoluteBodyInteraction>(body_shapes_, domain_, params);
+  solute_bodies_ = std::make_unique<coupling::SoluteBodyInteraction>(body_shapes_, domain_, params);
   solutes_.track_previous(true);
   poses_before_ = body_poses();
   solute_body_stats_.removed_at_start =

@@ -23,3 +23,5 @@ add_test(NAME rwmi_bench_without_rows_writes_nothing
   COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:rwmi-bench>
     -DDIR=${CMAKE_CURRENT_BINARY_DIR}/without_rows -P ${CMAKE_CURRENT_SOURCE_DIR}/list_writes_nothing.cmake)
 set_tests_properties(rwmi_bench_without_rows_writes_nothing PROPERTIES LABELS unit)
+# bench_coupling.cpp reads the shape of particle A from data/particles.
+target_compile_definitions(rwmi-bench PRIVATE RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

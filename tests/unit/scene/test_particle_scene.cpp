@@ -9,6 +9,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/dem/shape_bounds.hpp"
+#include "solver/scene/module_plan.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_parser.hpp"
 #include "solver/scene/simulation.hpp"
@@ -190,4 +191,40 @@ TEST(ParticleScene, TightBoundingRadiusBoundsTheShapes) {
         ASSERT_LT(core.value(r * d), 1.0) << name << " direction " << d.transpose();
     }
   }
+}
+
+// Solute with bodies (issue 12): solute inside a body before the first step is removed and
+// counted; later steps keep the ledger exact and no solute inside; the plan and the summary
+// report the solute-body coupling.
+TEST(ParticleScene, SoluteInsideBodiesIsRemovedAtStartAndReported) {
+  json scene = particle_scene();
+  scene["particles"].erase("fill");
+  scene["particles"]["gravity"] = {0.0, 0.0, 0.0};
+  scene["particles"]["bodies"] =
+      json::parse(R"([{"shape": "ball", "position": [0.02, 0.02, 0.04]}])");  // at rest
+  scene["solute"] = json::parse(R"({"diffusion": 1e-9, "sources": [
+      {"type": "sphere", "center": [0.02, 0.02, 0.04], "radius": 0.006, "count": 8000}]})");
+  const Scene s = build_scene(scene, ".");
+  EXPECT_TRUE(make_plan(s).solute_particle_coupling);
+  Simulation sim(s);
+  ASSERT_NE(sim.solute_body_stats(), nullptr);
+  // Uniform in a sphere of radius 6 mm around a body of radius 4 mm: (4/6)^3 = 30 % inside;
+  // binomial standard deviation sqrt(8000 * 0.3 * 0.7) = 41.
+  const double removed = static_cast<double>(sim.solute_body_stats()->removed_at_start);
+  EXPECT_NEAR(removed, 8000.0 * 8.0 / 27.0, 5.0 * 41.0);
+  EXPECT_EQ(sim.ledger().removed, sim.solute_body_stats()->removed_at_start);
+  for (int k = 0; k < 5; ++k) {
+    sim.advance();
+    sim.check_state();
+  }
+  const Vec3 c = sim.dem()->bodies().position[0];
+  for (std::size_t i = 0; i < sim.solutes().size(); ++i)
+    ASSERT_GT((sim.solutes().position(i) - c).norm(), 0.004);
+  EXPECT_GT(sim.solute_body_stats()->outside_inside, 0u);
+  RunSummary summary;
+  summary.solute_bodies = *sim.solute_body_stats();
+  const json j = summary.to_json();
+  ASSERT_TRUE(j.contains("solute_bodies"));
+  EXPECT_EQ(j["solute_bodies"]["removed_at_start"].get<double>(), removed);
+  EXPECT_TRUE(contains(summary.text(), "solute at bodies"));
 }

@@ -1,0 +1,130 @@
+// Solute-body interaction cost (issue 12, paper §4 case): 2e6 solute particles, 50 bodies of
+// shape A (R = 5 dx) in a 120 x 120 x 180 periodic field (dx = 1), constant flow. Rows: the walk
+// alone (no bodies) and the walk + the interaction (cases I-IV) with moving bodies (each body
+// translates by 0.05 dx and turns by 0.01 rad per step, back and forth). Counter: rate
+// [Mparticle-steps/s]; the issue's target is walk + interaction <= 1.5x the walk's time.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/common/parallel.hpp"
+#include "solver/common/rng.hpp"
+#include "solver/common/timer.hpp"
+#include "solver/coupling/solute_particle.hpp"
+#include "solver/rwm/random_walk.hpp"
+#include "solver/rwm/solute_sources.hpp"
+#include "solver/shape/shape_file.hpp"
+
+namespace {
+
+using namespace rwmi;
+
+constexpr std::uint64_t kSolutes = 2000000;
+constexpr int kBodies = 50;
+const Vec3 kField(120.0, 120.0, 180.0);
+
+SoluteDomain coupling_domain() {
+  return make_box_domain(Vec3::Zero(), kField, FaceBoundary::kPeriodic);
+}
+
+// 50 bodies of shape A at random non-overlapping places (bounding spheres apart), two poses.
+struct BodySet {
+  std::vector<Metaball> shapes;
+  coupling::BodyPoses a, b;
+  BodySet() {
+    shapes.push_back(
+        read_shape_file(std::string(RWMI_SOURCE_DIR) + "/data/particles/A.json").shape);
+    const double r = shapes[0].bounding_radius();
+    std::vector<Vec3> centres;
+    for (std::uint64_t k = 0; centres.size() < kBodies; ++k) {
+      const auto w = philox_words(99, k, 0);
+      const Vec3 u(unit_closed_open(w[0]), unit_closed_open(w[1]), unit_closed_open(w[2]));
+      const Vec3 c = Vec3::Constant(r + 1) + u.cwiseProduct(kField - Vec3::Constant(2 * r + 2));
+      bool free = true;
+      for (const Vec3& o : centres) free = free && (o - c).norm() > 2 * r + 0.5;
+      if (free) centres.push_back(c);
+    }
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      Pose p;
+      p.position = centres[i];
+      p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Vec3(1, 1, 0).normalized()));
+      a.pose.push_back(p);
+      p.position += Vec3(0.05, 0.0, 0.0);
+      p.orientation =
+          (p.orientation * Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Vec3::UnitZ()))).normalized();
+      b.pose.push_back(p);
+      a.shape.push_back(0);
+      b.shape.push_back(0);
+    }
+  }
+};
+
+const BodySet& bodies() {
+  static const BodySet set;
+  return set;
+}
+
+void coupled_walk(benchmark::State& state, bool with_bodies, int threads) {
+  set_thread_count(threads);
+  SoluteParticles p;
+  const SoluteDomain domain = coupling_domain();
+  add_uniform_box(p, domain.lo, domain.hi, kSolutes, 0, 2024);
+  const RandomWalkParams walk{0.01, 1.0, 7, 0};  // sigma = sqrt(2 D dt) = 0.14 dx
+  const ConstantFlow flow{Vec3(0.0, 0.0, 0.02)};
+  coupling::SoluteBodyParams params;
+  params.diffusion = walk.diffusion;
+  params.dt = walk.dt;
+  params.seed = walk.seed;
+  const coupling::SoluteBodyInteraction interaction(bodies().shapes, domain, params);
+  SoluteLedger ledger;
+  ledger.record_injected(p.size());
+  ledger.set_present(p.size());
+  if (with_bodies) {
+    interaction.remove_inside(p, bodies().a, ledger);
+    p.track_previous(true);
+  }
+  std::uint64_t step = 1;
+  coupling::SoluteBodyStats stats;
+  Stopwatch clock;
+  for (auto _ : state) {
+    random_walk_step(p, flow, domain, walk, step, ledger);
+    if (with_bodies) {
+      const bool forward = step % 2 == 1;
+      stats.add(interaction.apply(p, forward ? bodies().a : bodies().b,
+                                  forward ? bodies().b : bodies().a, step, ledger));
+    }
+    ++step;
+    benchmark::ClobberMemory();
+  }
+  const double seconds = clock.seconds();
+  if (!ledger.balanced()) state.SkipWithError("solute ledger not balanced");
+  const double rate = static_cast<double>(p.size()) * state.iterations() / seconds;
+  state.counters["rate [Mparticle-steps/s]"] = rate * 1e-6;
+  if (with_bodies) {
+    const double per_step = 1.0 / state.iterations();
+    state.counters["type IV per step"] = stats.outside_inside * per_step;
+    state.counters["type II per step"] = stats.inside_inside * per_step;
+    state.counters["bisections mean"] = stats.mean_bisections();
+  }
+  set_thread_count(0);
+}
+
+const bool registered = [] {
+  for (const bool with_bodies : {false, true})
+    for (int threads : {1, 2}) {
+      const std::string name = std::string("coupling/") +
+                               (with_bodies ? "walk_and_bodies" : "walk_alone") +
+                               "_2e6_A50/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(
+          name.c_str(), [=](benchmark::State& s) { coupled_walk(s, with_bodies, threads); })
+          ->Iterations(16)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  return true;
+}();
+
+}  // namespace
