@@ -158,10 +158,11 @@ void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
     radius[b] = shape(b).bounding_radius() + 0.5 * (c1 - c0).norm();
     lo = lo.cwiseMin(centre[b] - Vec3::Constant(radius[b]));
     hi = hi.cwiseMax(centre[b] + Vec3::Constant(radius[b]));
-    cell = std::max(cell, 2.0 * radius[b]);
+    cell = std::max(cell, radius[b]);
   }
   if (n == 0) return;
-  // Cells about one covering sphere wide (each body in at most 8 cells), at most 2^21 cells.
+  // Cells one covering radius wide (each body in at most 27 cells; a particle meets few
+  // false candidates), at most 2^21 cells.
   const Vec3 extent = hi - lo;
   while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 21)) cell *= 2;
   origin_ = lo;
