@@ -108,27 +108,34 @@ class SoluteBodyInteraction::StepBodies {
   const BodyFrame& after(std::size_t b) const { return after_[b]; }
   bool moved(std::size_t b) const { return moved_[b] != 0; }
 
-  // Body indices (ascending, unique) whose covering sphere may meet the box [lo, hi].
-  void candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-    out.clear();
-    if (size() == 0) return;
+  // Body indices (ascending, unique) whose covering sphere may meet the box [lo, hi]: a view
+  // into the cell list when the box lies in one cell (the common case), else collected in `out`.
+  BodySpan candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    if (size() == 0) return {};
     int c0[3], c1[3];
     for (int a = 0; a < 3; ++a) {
       const double l = (lo[a] - origin_[a]) * inv_cell_, h = (hi[a] - origin_[a]) * inv_cell_;
-      if (!(h >= 0.0) || !(l < dims_[a])) return;  // outside the grid (or NaN)
-      c0[a] = std::max(0, static_cast<int>(std::floor(l)));
-      c1[a] = std::min(dims_[a] - 1, static_cast<int>(std::floor(h)));
+      if (!(h >= 0.0) || !(l < dims_[a])) return {};  // outside the grid (or NaN)
+      c0[a] = l > 0.0 ? static_cast<int>(l) : 0;      // l < dims_ here: no overflow
+      c1[a] = h < dims_[a] - 1 ? static_cast<int>(h) : dims_[a] - 1;
     }
+    auto cell = [&](int i, int j, int k) {
+      return i + static_cast<std::size_t>(dims_[0]) * (j + static_cast<std::size_t>(dims_[1]) * k);
+    };
+    if (c0[0] == c1[0] && c0[1] == c1[1] && c0[2] == c1[2]) {
+      const std::size_t c = cell(c0[0], c0[1], c0[2]);
+      return {items_.data() + start_[c], items_.data() + start_[c + 1]};
+    }
+    out.clear();
     for (int k = c0[2]; k <= c1[2]; ++k)
       for (int j = c0[1]; j <= c1[1]; ++j)
         for (int i = c0[0]; i <= c1[0]; ++i) {
-          const std::size_t c = i + static_cast<std::size_t>(dims_[0]) * (j + dims_[1] * k);
+          const std::size_t c = cell(i, j, k);
           out.insert(out.end(), items_.begin() + start_[c], items_.begin() + start_[c + 1]);
         }
-    if (c0[0] != c1[0] || c0[1] != c1[1] || c0[2] != c1[2]) {
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return {out.data(), out.data() + out.size()};
   }
 
  private:
@@ -225,7 +232,7 @@ SoluteBodyInteraction::SoluteBodyInteraction(const std::vector<Metaball>& shapes
 // First body (ascending index) among `candidates` containing world point x at the after poses;
 // -1 if none.
 int SoluteBodyInteraction::first_containing(const StepBodies& bodies, const Vec3& x,
-                                            const std::vector<std::uint32_t>& candidates) const {
+                                            BodySpan candidates) const {
   for (const std::uint32_t b : candidates)
     if (inside_shape(bodies.shape(b), bodies.after(b).body(x))) return static_cast<int>(b);
   return -1;
@@ -233,8 +240,7 @@ int SoluteBodyInteraction::first_containing(const StepBodies& bodies, const Vec3
 
 int SoluteBodyInteraction::containing_body(const StepBodies& bodies, const Vec3& x,
                                            std::vector<std::uint32_t>& scratch) const {
-  bodies.candidates(x, x, scratch);
-  return first_containing(bodies, x, scratch);
+  return first_containing(bodies, x, bodies.candidates(x, x, scratch));
 }
 
 // Type IV: Algorithm 1 in body b's frame (x_p mapped with the pose at t, x_f with the pose at
@@ -295,11 +301,11 @@ bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i
   const Vec3 xp(p.x_prev[i], p.y_prev[i], p.z_prev[i]);
   const Vec3 xf_stored = p.position(i);
   const Vec3 xf = unwrapped_end(xp, xf_stored, domain_);
-  bodies.candidates(xp.cwiseMin(xf), xp.cwiseMax(xf), work.candidates);
+  const BodySpan candidates = bodies.candidates(xp.cwiseMin(xf), xp.cwiseMax(xf), work.candidates);
   int hit = -1;
   bool hit_start_inside = false, any_start_inside = false;
   Vec3 hit_pb, hit_fb;
-  for (const std::uint32_t b : work.candidates) {
+  for (const std::uint32_t b : candidates) {
     const Metaball& m = bodies.shape(b);
     const Vec3 pb = bodies.before(b).body(xp), fb = bodies.after(b).body(xf);
     if (segment_distance(pb, fb, m.bounding_centre()) > m.bounding_radius()) continue;

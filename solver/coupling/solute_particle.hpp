@@ -88,10 +88,15 @@ class SoluteBodyInteraction {
   bool inside_any(const Vec3& x, const BodyPoses& poses) const;
 
  private:
+  struct BodySpan {  // body indices, ascending
+    const std::uint32_t* first = nullptr;
+    const std::uint32_t* last = nullptr;
+    const std::uint32_t* begin() const { return first; }
+    const std::uint32_t* end() const { return last; }
+  };
   class StepBodies;        // frames at t and t + dt, the cell list of bounding spheres
   struct ParticleScratch;  // one thread's counts and buffers
-  int first_containing(const StepBodies& bodies, const Vec3& x,
-                       const std::vector<std::uint32_t>& candidates) const;
+  int first_containing(const StepBodies& bodies, const Vec3& x, BodySpan candidates) const;
   int containing_body(const StepBodies& bodies, const Vec3& x,
                       std::vector<std::uint32_t>& scratch) const;
   bool reflect(const StepBodies& bodies, std::size_t b, const Vec3& pb, const Vec3& fb, Vec3& end,
