@@ -96,7 +96,7 @@ int SnapshotRenderer::add_body(int shape) {
     property->SetSpecular(0.3);
     property->SetSpecularPower(20);
   }
-  actor->SetVisibility(settings_.particles);
+  actor->SetVisibility(settings_.bodies);
   p.renderer->AddActor(actor);
   p.body_actors.push_back(actor);
   return int(p.body_actors.size()) - 1;

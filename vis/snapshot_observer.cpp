@@ -12,7 +12,7 @@ void SnapshotObserver::start(const scene::StepView& view) {
   const NodeGrid& grid = view.grid();
   renderer_ = std::make_unique<SnapshotRenderer>(settings_, GridGeometry{grid.n, grid.lo, grid.dx},
                                                  dir_.string());
-  if (!settings_.particles) return;
+  if (!settings_.bodies) return;
   std::vector<int> shape_ids;
   for (const scene::ShapeMesh& m : view.shape_meshes())
     shape_ids.push_back(renderer_->add_shape(m.vertices, m.triangles));
@@ -35,7 +35,7 @@ Frame SnapshotObserver::frame_of(const scene::StepView& view) const {
                       FieldView((*fluid.velocity)[2])};
   const SoluteParticles& p = view.solutes();
   frame.solute = {p.x.data(), p.y.data(), p.z.data(), p.size()};
-  if (settings_.particles)
+  if (settings_.bodies)
     for (std::size_t i = 0; i < view.body_count(); ++i)
       frame.body_poses.push_back(view.body_shape_pose(i));
   return frame;

@@ -18,7 +18,7 @@ class SnapshotObserver final : public scene::Observer {
   SnapshotObserver(RenderSettings settings, std::filesystem::path output_dir);
 
   const char* stage_name() const override { return "render"; }
-  bool needs_shape_meshes() const override { return settings_.particles; }
+  bool needs_shape_meshes() const override { return settings_.bodies; }
   void start(const scene::StepView& view) override;
   bool due(long long step) const override;
   void observe(const scene::StepView& view) override;

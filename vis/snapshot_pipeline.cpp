@@ -320,7 +320,7 @@ void SnapshotRenderer::Pipeline::show_bodies(const std::vector<Pose>& poses) {
                                 " poses for " + std::to_string(body_actors.size()) + " bodies");
   for (std::size_t b = 0; b < body_actors.size(); ++b) {
     const bool posed = b < poses.size();
-    body_actors[b]->SetVisibility(settings.particles && posed);
+    body_actors[b]->SetVisibility(settings.bodies && posed);
     if (!posed) continue;
     const Pose& pose = poses[b];
     const Mat3 r = pose.orientation.normalized().toRotationMatrix();

@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 std::vector<ShapeMesh> shape_meshes(const Scene& scene, int cells) {
   std::vector<ShapeMesh> meshes;
-  for (const ParticleShapeConfig& s : scene.particles.shapes) {
+  for (const BodyShapeConfig& s : scene.bodies.shapes) {
     const auto poly = metaball_surface_mesh(s.shape, SurfaceMeshOptions{cells, true});
     ShapeMesh m;
     for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p) {

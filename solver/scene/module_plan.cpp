@@ -35,17 +35,18 @@ void estimate_memory(const Scene& scene, ModulePlan& plan) {
     add_memory(plan, "concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
   if (scene.output.write_velocity && !plan.lbm)
     add_memory(plan, "velocity field and its output copy", nodes * 3 * (8.0 + 4.0 + 4.0));
-  if (scene.output.particles_enabled) {
-    const double k = scene.output.particles_subsample > 0
-                         ? std::min<double>(particles, scene.output.particles_subsample)
+  if (scene.output.solute_cloud_enabled) {
+    const double k = scene.output.solute_cloud_subsample > 0
+                         ? std::min<double>(particles, scene.output.solute_cloud_subsample)
                          : particles;
     // float32 points, uint64 ids, two 64-bit cell arrays, compression buffer.
     double bytes = k * (12.0 + 8.0 + 16.0 + 20.0);
-    if (scene.output.particles_subsample > 0 && k < particles) bytes += particles * 16.0;  // hashes
+    if (scene.output.solute_cloud_subsample > 0 && k < particles)
+      bytes += particles * 16.0;  // hashes
     add_memory(plan, "solute particle cloud output", bytes);
   }
   if (plan.dem) {
-    const double bodies = static_cast<double>(scene.particles.bodies.size());
+    const double bodies = static_cast<double>(scene.bodies.initial.size());
     // Rigid-body state and accumulators (~60 doubles), contact history (~12 contacts of ~25
     // doubles), posed cores; the surface output: float points, velocity, ids, triangles.
     add_memory(plan, "metaball particles (DEM state, contact history)", bodies * 3000.0);
@@ -79,7 +80,7 @@ ModulePlan make_plan(const Scene& scene) {
   // the fluid).
   plan.lbm = scene.fluid.model == FlowModel::kLbm;
   plan.rwm = scene.solute.enabled;
-  plan.dem = scene.particles.enabled;
+  plan.dem = scene.bodies.enabled;
   plan.solute_particle_coupling = plan.rwm && plan.dem;
   plan.bin_concentration = plan.rwm && scene.output.write_concentration;
   plan.schedule = OutputSchedule(scene.numerics.steps, scene.numerics.dt, scene.output.every_steps,
@@ -152,13 +153,13 @@ void describe_modules(const ModulePlan& plan, Lines& out) {
                 "  concentration binning " + (plan.bin_concentration ? "on output steps" : "off"));
 }
 
-void describe_bodies(const ParticlesConfig& p, Lines& out) {
+void describe_bodies(const BodiesConfig& p, Lines& out) {
   std::string shapes;
-  for (const ParticleShapeConfig& s : p.shapes)
+  for (const BodyShapeConfig& s : p.shapes)
     shapes += (shapes.empty() ? "" : ", ") + s.name + " (R_eq " + brief(s.equivalent_radius) +
               " m, " + std::to_string(s.contact.size()) + " core points, bounding radius " +
               brief(s.contact.bounding_radius) + " m)";
-  out.push_back("bodies: " + std::to_string(p.bodies.size()) + ", shapes " + shapes + ", R_s = " +
+  out.push_back("bodies: " + std::to_string(p.initial.size()) + ", shapes " + shapes + ", R_s = " +
                 brief(p.dilation_fraction) + " R_eq, " + std::to_string(p.walls.size()) +
                 " walls, gravity " + brief(p.forces.gravity.norm()) + " m/s^2");
   out.push_back("        DEM dt = " + brief(p.dem_dt) + " s = " + brief(p.dem_dt / p.critical_dt) +
@@ -180,8 +181,9 @@ void describe_solute(const Scene& scene, const Units& units, Lines& out) {
 }
 
 std::string solute_cloud_text(const OutputConfig& o) {
-  if (!o.particles_enabled) return "off";
-  if (o.particles_subsample > 0) return "subsample of " + std::to_string(o.particles_subsample);
+  if (!o.solute_cloud_enabled) return "off";
+  if (o.solute_cloud_subsample > 0)
+    return "subsample of " + std::to_string(o.solute_cloud_subsample);
   return "all";
 }
 
@@ -218,7 +220,7 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
   describe_lattice(scene.domain, lines);
   describe_fluid(scene, plan, units, lines);
   describe_modules(plan, lines);
-  if (plan.dem) describe_bodies(scene.particles, lines);
+  if (plan.dem) describe_bodies(scene.bodies, lines);
   if (plan.rwm) describe_solute(scene, units, lines);
   lines.push_back("time: dt = " + format_number(n.dt) + " s, " + std::to_string(n.steps) +
                   " steps, end time " + format_number(n.end_time) + " s");

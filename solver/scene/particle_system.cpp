@@ -9,7 +9,7 @@
 namespace rwmi::scene {
 
 dem::DemConfig dem_config(const Scene& scene) {
-  const ParticlesConfig& p = scene.particles;
+  const BodiesConfig& p = scene.bodies;
   dem::DemConfig c;
   c.dt = p.dem_dt > 0.0 ? p.dem_dt : 1.0;
   c.safety = p.safety;
@@ -24,12 +24,12 @@ dem::DemConfig dem_config(const Scene& scene) {
 }
 
 std::unique_ptr<dem::DemSystem> make_dem_system(const Scene& scene) {
-  const ParticlesConfig& p = scene.particles;
+  const BodiesConfig& p = scene.bodies;
   if (!p.enabled) return nullptr;
   std::vector<dem::ContactShape> shapes;
-  for (const ParticleShapeConfig& s : p.shapes) shapes.push_back(s.contact);
+  for (const BodyShapeConfig& s : p.shapes) shapes.push_back(s.contact);
   auto system = std::make_unique<dem::DemSystem>(dem_config(scene), std::move(shapes));
-  for (const BodyConfig& b : p.bodies) {
+  for (const BodyConfig& b : p.initial) {
     const std::size_t i = system->add_body(b.shape, b.material, b.position, b.orientation,
                                            b.velocity, b.angular_velocity);
     system->bodies().fixed[i] = b.fixed ? 1 : 0;
@@ -57,7 +57,7 @@ BedReport bed_packing(const dem::DemSystem& dem, const Scene& scene, int samples
   BedReport report;
   report.packing_fraction = std::numeric_limits<double>::quiet_NaN();
   double sign = 1.0;
-  const int axis = gravity_axis(scene.particles.forces.gravity, sign);
+  const int axis = gravity_axis(scene.bodies.forces.gravity, sign);
   const dem::RigidBodies& b = dem.bodies();
   if (axis < 0 || b.size() == 0) return report;
   const Vec3& lo = scene.domain.min;
@@ -67,7 +67,7 @@ BedReport bed_packing(const dem::DemSystem& dem, const Scene& scene, int samples
   std::vector<double> tops;
   for (std::size_t i = 0; i < b.size(); ++i)
     tops.push_back(height(b.position[i]) +
-                   scene.particles.shapes[b.shape[i]].contact.equivalent_radius());
+                   scene.bodies.shapes[b.shape[i]].contact.equivalent_radius());
   std::sort(tops.rbegin(), tops.rend());
   const std::size_t top = std::max<std::size_t>(1, tops.size() / 10);
   for (std::size_t k = 0; k < top; ++k) report.bed_height += tops[k] / static_cast<double>(top);
@@ -84,7 +84,7 @@ BedReport bed_packing(const dem::DemSystem& dem, const Scene& scene, int samples
     const double h = middle(w[3]) * report.bed_height;
     x[axis] = sign < 0 ? lo[axis] + h : hi[axis] - h;
     for (std::size_t i = 0; i < b.size(); ++i) {
-      const ParticleShapeConfig& shape = scene.particles.shapes[b.shape[i]];
+      const BodyShapeConfig& shape = scene.bodies.shapes[b.shape[i]];
       const double r = shape.contact.bounding_radius;
       if ((x - b.position[i]).squaredNorm() > r * r) continue;
       if (shape.shape.inside(poses[i].to_body(x))) {

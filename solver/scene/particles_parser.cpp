@@ -45,10 +45,10 @@ fs::path resolve_file(const std::string& name, const fs::path& base_dir, const s
                        " and in the working directory)");
 }
 
-ParticleShapeConfig read_shape(const json& value, const std::string& path, double dilation,
-                               const fs::path& base_dir) {
+BodyShapeConfig read_shape(const json& value, const std::string& path, double dilation,
+                           const fs::path& base_dir) {
   JsonObject o(value, path, {"name", "file", "equivalent_radius"});
-  ParticleShapeConfig s;
+  BodyShapeConfig s;
   s.name = o.string("name");
   s.file = resolve_file(o.string("file"), base_dir, o.key_path("file"));
   s.equivalent_radius = o.number("equivalent_radius", Range::positive("m"));
@@ -93,13 +93,13 @@ int lookup(const std::vector<std::string>& names, const std::string& name, const
                    std::string("the name of one of the ") + what + ": " + one_of(names));
 }
 
-std::vector<std::string> shape_names(const ParticlesConfig& p) {
+std::vector<std::string> shape_names(const BodiesConfig& p) {
   std::vector<std::string> names;
   for (const auto& s : p.shapes) names.push_back(s.name);
   return names;
 }
 
-int material_of(JsonObject& o, const ParticlesConfig& p) {
+int material_of(JsonObject& o, const BodiesConfig& p) {
   if (!o.has("material")) return 0;
   return lookup(p.material_names, o.string("material"), o.key_path("material"), "materials");
 }
@@ -136,7 +136,7 @@ void check_inside(const DomainConfig& d, const Vec3& x, double radius, const std
   }
 }
 
-BodyConfig read_body(const json& value, const std::string& path, const ParticlesConfig& p,
+BodyConfig read_body(const json& value, const std::string& path, const BodiesConfig& p,
                      const DomainConfig& d) {
   JsonObject o(
       value, path,
@@ -157,8 +157,7 @@ BodyConfig read_body(const json& value, const std::string& path, const Particles
 // particles.fill[i]: `count` bodies cycling through `shapes`, placed by random sequential
 // addition of their bounding spheres in [min, max] (default: the domain), random orientations,
 // random velocities of standard deviation `speed` per component.
-void read_fill(const json& value, const std::string& path, const DomainConfig& d,
-               ParticlesConfig& p) {
+void read_fill(const json& value, const std::string& path, const DomainConfig& d, BodiesConfig& p) {
   JsonObject o(value, path, {"count", "shapes", "material", "min", "max", "seed", "speed"});
   const long long count = o.integer("count", 1, 10000000);
   const json& names = array_at(o.raw("shapes"), o.key_path("shapes"));
@@ -182,7 +181,7 @@ void read_fill(const json& value, const std::string& path, const DomainConfig& d
   for (long long k = 0; k < count; ++k)
     radii.push_back(p.shapes[shapes[k % shapes.size()]].contact.bounding_radius);
   std::vector<dem::Sphere> occupied;
-  for (const BodyConfig& b : p.bodies)
+  for (const BodyConfig& b : p.initial)
     occupied.push_back({b.position, p.shapes[b.shape].contact.bounding_radius});
   const std::vector<Vec3> centres = dem::random_sequential_fill(lo, hi, radii, seed, occupied);
   if (static_cast<long long>(centres.size()) < count)
@@ -200,11 +199,11 @@ void read_fill(const json& value, const std::string& path, const DomainConfig& d
     b.position = centres[k];
     b.orientation = dem::random_orientation(seed, static_cast<std::uint64_t>(k));
     b.velocity = dem::random_velocity(seed, static_cast<std::uint64_t>(k), speed);
-    p.bodies.push_back(b);
+    p.initial.push_back(b);
   }
 }
 
-dem::PlaneWall read_wall(const json& value, const std::string& path, const ParticlesConfig& p) {
+dem::PlaneWall read_wall(const json& value, const std::string& path, const BodiesConfig& p) {
   JsonObject o(value, path, {"point", "normal", "velocity", "material"});
   dem::PlaneWall w;
   w.point = o.vec3("point", Range::any("m"));
@@ -216,7 +215,7 @@ dem::PlaneWall read_wall(const json& value, const std::string& path, const Parti
 }
 
 // Every non-periodic domain face is a wall for the particles (normal into the domain).
-void add_domain_walls(const DomainConfig& d, ParticlesConfig& p) {
+void add_domain_walls(const DomainConfig& d, BodiesConfig& p) {
   for (int f = 0; f < 6; ++f) {
     if (d.faces[f] == FaceBoundary::kPeriodic) continue;
     dem::PlaneWall w;
@@ -242,12 +241,12 @@ dem::PrescribedAcceleration read_oscillation(const json& value, const std::strin
 
 }  // namespace
 
-ParticlesConfig read_particles(const json& value, const DomainConfig& d, double fluid_density,
-                               const fs::path& base_dir) {
+BodiesConfig read_particles(const json& value, const DomainConfig& d, double fluid_density,
+                            const fs::path& base_dir) {
   JsonObject o(value, "particles",
                {"shapes", "materials", "dilation_fraction", "gravity", "oscillation", "walls",
                 "bodies", "fill"});
-  ParticlesConfig p;
+  BodiesConfig p;
   p.enabled = true;
   Range dilation = Range::between(0, 0.9, "");
   dilation.min_inclusive = false;
@@ -288,7 +287,7 @@ ParticlesConfig read_particles(const json& value, const DomainConfig& d, double 
   if (o.has("bodies")) {
     const json& bodies = array_at(o.raw("bodies"), "particles.bodies");
     for (std::size_t i = 0; i < bodies.size(); ++i)
-      p.bodies.push_back(read_body(bodies[i], item("particles.bodies", i), p, d));
+      p.initial.push_back(read_body(bodies[i], item("particles.bodies", i), p, d));
   }
   if (o.has("fill")) {
     const json& fills = array_at(o.raw("fill"), "particles.fill");
@@ -299,7 +298,7 @@ ParticlesConfig read_particles(const json& value, const DomainConfig& d, double 
 }
 
 void finish_dem(const json& numerics, Scene& scene) {
-  ParticlesConfig& p = scene.particles;
+  BodiesConfig& p = scene.bodies;
   if (!p.enabled) {
     for (const char* key : {"dem_dt", "dem_safety"})
       if (numerics.is_object() && numerics.contains(key))

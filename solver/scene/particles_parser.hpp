@@ -11,8 +11,8 @@ namespace rwmi::scene {
 
 // Shapes (files scaled to their equivalent radius, sphero-metaball cores fitted), materials,
 // forces, walls and bodies (explicit ones, then the random fills). Throws InputError.
-ParticlesConfig read_particles(const nlohmann::json& value, const DomainConfig& domain,
-                               double fluid_density, const std::filesystem::path& base_dir);
+BodiesConfig read_particles(const nlohmann::json& value, const DomainConfig& domain,
+                            double fluid_density, const std::filesystem::path& base_dir);
 
 // numerics.dem_dt and numerics.dem_safety: the DEM sub-step (default: the largest step
 // numerics.dt / n within dem_safety x the critical step) and the sub-step count, checked

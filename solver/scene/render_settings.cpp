@@ -224,7 +224,7 @@ RenderSettings parse_render_settings(const json& object, const std::string& path
     else
       parse_isosurface(v, key_of(path, "isosurface"), s.isosurface);
   }
-  read_bool(object, path, "particles", s.particles);
+  read_bool(object, path, "particles", s.bodies);
   read_choice<ParticleStyle>(
       object, path, "particle_style",
       {{"surface", ParticleStyle::kSurface}, {"wireframe", ParticleStyle::kWireframe}},
@@ -272,7 +272,7 @@ json to_json(const RenderSettings& s) {
             {"relative", s.isosurface.relative},
             {"colormap", colormap_name(s.isosurface.colormap)},
             {"opacity", s.isosurface.opacity}}},
-          {"particles", s.particles},
+          {"particles", s.bodies},
           {"particle_style", s.particle_style == ParticleStyle::kSurface ? "surface" : "wireframe"},
           {"particle_color", s.particle_color},
           {"solute_points", s.solute_points},

@@ -46,7 +46,7 @@ struct RenderSettings {
   long every = 100;               // render on steps that are multiples of this (>= 1)
   int width = 800, height = 600;  // pixels, [16, 8192]
   IsosurfaceSettings isosurface;
-  bool particles = true;  // metaball particle surfaces
+  bool bodies = true;  // metaball body surfaces (key "particles")
   ParticleStyle particle_style = ParticleStyle::kSurface;
   std::array<double, 3> particle_color{0.85, 0.85, 0.85};
   long solute_points = 20000;  // at most this many solute particles drawn (0: none)

@@ -92,7 +92,7 @@ struct SoluteConfig {
 };
 
 // Metaball particles moved by the DEM (paper §2.2; docs/scene.md, "particles").
-struct ParticleShapeConfig {
+struct BodyShapeConfig {
   std::string name;
   std::filesystem::path file;      // resolved path of the shape file
   double equivalent_radius = 0.0;  // [m]
@@ -109,13 +109,13 @@ struct BodyConfig {
   bool fixed = false;
 };
 
-struct ParticlesConfig {
+struct BodiesConfig {
   bool enabled = false;            // false without a particles section (no DEM)
   double dilation_fraction = 0.2;  // R_s / R_eq
-  std::vector<ParticleShapeConfig> shapes;
+  std::vector<BodyShapeConfig> shapes;
   std::vector<std::string> material_names;
   std::vector<dem::Material> materials;
-  std::vector<BodyConfig> bodies;     // explicit bodies, then the fills, in file order
+  std::vector<BodyConfig> initial;    // explicit bodies, then the fills, in file order
   dem::BodyForces forces;             // gravity, buoyancy (fluid.density), Eq. 37 oscillation
   std::vector<dem::PlaneWall> walls;  // particles.walls plus every non-periodic domain face
   double dem_dt = 0.0;                // DEM sub-step [s] (numerics.dem_dt)
@@ -130,9 +130,9 @@ struct OutputConfig {
   double every_time = 0.0;    // > 0: every dt of simulated time [s]
   bool write_concentration = true;
   bool write_velocity = false;
-  bool particles_enabled = true;
-  long long particles_subsample = 0;  // 0 = all particles
-  bool write_density = false;         // lbm only
+  bool solute_cloud_enabled = true;
+  long long solute_cloud_subsample = 0;  // 0 = all particles
+  bool write_density = false;            // lbm only
   // Metaball particles (scenes with a particles section): centres and surfaces as .vtp series.
   bool bodies_enabled = false;
   bool body_surfaces = true;
@@ -152,7 +152,7 @@ struct NumericsConfig {
 struct Scene {
   DomainConfig domain;
   FluidConfig fluid;
-  ParticlesConfig particles;
+  BodiesConfig bodies;  // the "particles" section: metaball bodies moved by the DEM
   SoluteConfig solute;
   OutputConfig output;
   NumericsConfig numerics;

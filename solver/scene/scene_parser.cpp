@@ -193,14 +193,14 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   }
   if (o.has("particles")) {
     JsonObject p(value.at("particles"), "output.particles", {"enabled", "subsample"});
-    out.particles_enabled = p.boolean_or("enabled", true);
-    out.particles_subsample = p.integer_or("subsample", 0, 0, kMaxParticles);
+    out.solute_cloud_enabled = p.boolean_or("enabled", true);
+    out.solute_cloud_subsample = p.integer_or("subsample", 0, 0, kMaxParticles);
   }
-  out.particles_enabled = out.particles_enabled && solute;
-  out.bodies_enabled = scene.particles.enabled;
+  out.solute_cloud_enabled = out.solute_cloud_enabled && solute;
+  out.bodies_enabled = scene.bodies.enabled;
   if (o.has("bodies")) {
     JsonObject b(value.at("bodies"), "output.bodies", {"enabled", "surfaces", "surface_cells"});
-    if (!scene.particles.enabled)
+    if (!scene.bodies.enabled)
       throw InputError("output.bodies", show(value.at("bodies")),
                        "no such key without a particles section");
     out.bodies_enabled = b.boolean_or("enabled", true);
@@ -225,7 +225,7 @@ OutputConfig read_output(const json& value, const Scene& scene) {
 // not built yet, so a flowing fluid with particles is refused rather than run with particles the
 // fluid cannot see.
 void check_particle_combination(const Scene& scene) {
-  if (!scene.particles.enabled) return;
+  if (!scene.bodies.enabled) return;
   if (scene.fluid.model != FlowModel::kZero)
     throw InputError("fluid.model", std::string("\"") + flow_model_name(scene.fluid.model) + "\"",
                      "\"zero\" with particles: the fluid-particle coupling (paper §2.4) is not "
@@ -296,7 +296,7 @@ Scene build_scene(const json& value, const fs::path& base_dir) {
   scene.domain = read_domain(top.raw("domain"));
   scene.fluid = read_fluid(top.has("fluid") ? value.at("fluid") : json::object(), scene.domain);
   if (top.has("particles"))
-    scene.particles =
+    scene.bodies =
         read_particles(value.at("particles"), scene.domain, scene.fluid.density, base_dir);
   if (top.has("solute")) scene.solute = read_solute(value.at("solute"), scene.domain, base_dir);
   check_particle_combination(scene);

@@ -47,7 +47,7 @@ Simulation::Simulation(const Scene& scene)
   }
   dem_ = make_dem_system(scene);
   if (dem_) {
-    dem_->config().dt = scene.particles.dem_dt;
+    dem_->config().dt = scene.bodies.dem_dt;
     dem_->compute_forces();
     body_totals_.bodies = dem_->bodies().size();
   }
@@ -60,7 +60,7 @@ Simulation::Simulation(const Scene& scene)
 // solute found inside a body before the first step is removed and counted.
 void Simulation::setup_solute_bodies() {
   if (!scene_.solute.enabled || !dem_ || dem_->bodies().size() == 0) return;
-  for (const ParticleShapeConfig& s : scene_.particles.shapes) body_shapes_.push_back(s.shape);
+  for (const BodyShapeConfig& s : scene_.bodies.shapes) body_shapes_.push_back(s.shape);
   coupling::SoluteBodyParams params;
   params.diffusion = scene_.solute.diffusion;
   params.dt = scene_.numerics.dt;
@@ -122,7 +122,7 @@ void Simulation::apply_hydrodynamic_forces() {}
 
 void Simulation::step_bodies() {
   if (solute_bodies_) poses_before_ = body_poses();  // the poses at t, for the solute stage
-  const long long n = scene_.particles.sub_steps;
+  const long long n = scene_.bodies.sub_steps;
   for (long long s = 0; s < n; ++s) {
     dem_->step();
     const dem::ContactStats& st = dem_->stats();

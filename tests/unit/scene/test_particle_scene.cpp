@@ -53,9 +53,9 @@ json particle_scene() {
 
 TEST(ParticleScene, ParsesBodiesWallsAndSubSteps) {
   const Scene s = build_scene(particle_scene(), ".");
-  const ParticlesConfig& p = s.particles;
+  const BodiesConfig& p = s.bodies;
   ASSERT_TRUE(p.enabled);
-  EXPECT_EQ(p.bodies.size(), 12u);
+  EXPECT_EQ(p.initial.size(), 12u);
   EXPECT_EQ(p.walls.size(), 4u);  // y and z faces; x is periodic
   EXPECT_EQ(p.materials.size(), 1u);
   // Default sub-step: the largest dt / n within dem_safety x the critical step.
@@ -63,12 +63,12 @@ TEST(ParticleScene, ParsesBodiesWallsAndSubSteps) {
   EXPECT_GT(p.dem_dt, p.safety * p.critical_dt * p.sub_steps / (p.sub_steps + 1.0));
   EXPECT_NEAR(p.dem_dt * static_cast<double>(p.sub_steps), s.numerics.dt, 1e-15);
   // Fill bodies inside their region, bounding spheres disjoint.
-  for (std::size_t i = 2; i < p.bodies.size(); ++i) {
-    const double ri = p.shapes[p.bodies[i].shape].contact.bounding_radius;
-    EXPECT_GE(p.bodies[i].position.z(), 0.04 + ri - 1e-12);
+  for (std::size_t i = 2; i < p.initial.size(); ++i) {
+    const double ri = p.shapes[p.initial[i].shape].contact.bounding_radius;
+    EXPECT_GE(p.initial[i].position.z(), 0.04 + ri - 1e-12);
     for (std::size_t j = 0; j < i; ++j) {
-      const double rj = p.shapes[p.bodies[j].shape].contact.bounding_radius;
-      EXPECT_GE((p.bodies[i].position - p.bodies[j].position).norm(), ri + rj - 1e-12);
+      const double rj = p.shapes[p.initial[j].shape].contact.bounding_radius;
+      EXPECT_GE((p.initial[i].position - p.initial[j].position).norm(), ri + rj - 1e-12);
     }
   }
 }
@@ -76,16 +76,16 @@ TEST(ParticleScene, ParsesBodiesWallsAndSubSteps) {
 TEST(ParticleScene, DemStepAboveTheCriticalStepIsRefused) {
   const Scene ok = build_scene(particle_scene(), ".");
   json scene = particle_scene();
-  scene["numerics"]["dem_dt"] = 2.0 * ok.particles.critical_dt;
+  scene["numerics"]["dem_dt"] = 2.0 * ok.bodies.critical_dt;
   const InputError e = error_of(scene);
   EXPECT_EQ(e.key(), "numerics.dem_dt");
   EXPECT_TRUE(contains(e.valid(), "critical")) << e.what();
   // Within the limit but not dividing numerics.dt.
-  scene["numerics"]["dem_dt"] = 0.7 * ok.particles.dem_dt;
+  scene["numerics"]["dem_dt"] = 0.7 * ok.bodies.dem_dt;
   EXPECT_EQ(error_of(scene).key(), "numerics.dem_dt");
   // A valid explicit step.
-  scene["numerics"]["dem_dt"] = ok.particles.dem_dt / 2;
-  EXPECT_EQ(build_scene(scene, ".").particles.sub_steps, 2 * ok.particles.sub_steps);
+  scene["numerics"]["dem_dt"] = ok.bodies.dem_dt / 2;
+  EXPECT_EQ(build_scene(scene, ".").bodies.sub_steps, 2 * ok.bodies.sub_steps);
 }
 
 TEST(ParticleScene, BadInputNamesTheKey) {
@@ -141,7 +141,7 @@ TEST(ParticleScene, DemKeysAndCouplingsNeedTheirSections) {
 
   scene = particle_scene();
   scene["fluid"] = {{"model", "zero"}, {"density", 1000.0}};  // buoyancy only: accepted
-  EXPECT_DOUBLE_EQ(build_scene(scene, ".").particles.forces.fluid_density, 1000.0);
+  EXPECT_DOUBLE_EQ(build_scene(scene, ".").bodies.forces.fluid_density, 1000.0);
 }
 
 // One sphere released from rest far above the floor: velocity Verlet integrates a constant
@@ -163,7 +163,7 @@ TEST(ParticleScene, FreeFallFollowsTheParabola) {
   const double expected = 0.07 - 0.5 * 9.81 * t * t;
   EXPECT_NEAR(sim.dem()->bodies().position[0].z(), expected, 1e-12);
   EXPECT_NEAR(sim.dem()->bodies().velocity[0].z(), -9.81 * t, 1e-12);
-  EXPECT_EQ(sim.body_totals().dem_steps, 40 * s.particles.sub_steps);
+  EXPECT_EQ(sim.body_totals().dem_steps, 40 * s.bodies.sub_steps);
 }
 
 // The tightened bounding radius must still contain every core surface point: checked on 20000
@@ -178,7 +178,7 @@ TEST(ParticleScene, TightBoundingRadiusBoundsTheShapes) {
       scene["domain"]["max"] = {0.1, 0.1, 0.2};
       return build_scene(scene, ".");
     }();
-    const dem::ContactShape& c = s.particles.shapes[1].contact;
+    const dem::ContactShape& c = s.bodies.shapes[1].contact;
     dem::ContactShape loose = c;
     dem::finish_contact_shape(loose);  // the rigorous bound
     EXPECT_LE(c.bounding_radius, loose.bounding_radius) << name;

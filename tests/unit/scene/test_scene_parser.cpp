@@ -60,7 +60,7 @@ TEST(SceneParser, ValidSceneAndDefaults) {
   EXPECT_DOUBLE_EQ(s.numerics.end_time, 20 * 2e-4);
   EXPECT_TRUE(s.output.write_concentration);
   EXPECT_TRUE(s.output.write_velocity);  // a flow is prescribed
-  EXPECT_TRUE(s.output.particles_enabled);
+  EXPECT_TRUE(s.output.solute_cloud_enabled);
 }
 
 TEST(SceneParser, ConcentrationVolumeFluid) {

@@ -17,8 +17,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "solver/scene/scene_parser.hpp"
 #include "solver/scene/run.hpp"
+#include "solver/scene/scene_parser.hpp"
 #include "solver/scene/simulation.hpp"
 
 using namespace rwmi;
@@ -75,9 +75,9 @@ void expect_at_rest(const Pour& p) {
   ASSERT_TRUE(p.summary.bodies);
   const BodyTotals& r = *p.summary.bodies;
   double mgr = 0.0;
-  for (const BodyConfig& b : p.scene.particles.bodies) {
-    const ParticleShapeConfig& s = p.scene.particles.shapes[b.shape];
-    const double mass = p.scene.particles.materials[b.material].density * s.contact.volume;
+  for (const BodyConfig& b : p.scene.bodies.initial) {
+    const BodyShapeConfig& s = p.scene.bodies.shapes[b.shape];
+    const double mass = p.scene.bodies.materials[b.material].density * s.contact.volume;
     mgr += mass * 9.81 * s.equivalent_radius;
   }
   EXPECT_LT(r.kinetic_energy_j, 1e-4 * mgr);
@@ -90,7 +90,7 @@ void expect_at_rest(const Pour& p) {
   EXPECT_EQ(count_entries(p.dir / "particles.pvd", &last), p.summary.outputs);
   EXPECT_EQ(count_entries(p.dir / "particle_surfaces.pvd"), p.summary.outputs);
   const auto centres = read_vtp(p.dir / last);
-  ASSERT_EQ(centres->GetNumberOfPoints(), static_cast<vtkIdType>(p.scene.particles.bodies.size()));
+  ASSERT_EQ(centres->GetNumberOfPoints(), static_cast<vtkIdType>(p.scene.bodies.initial.size()));
   // Every centre inside the box, above the floor by at least the smallest half-thickness.
   const DomainConfig& d = p.scene.domain;
   for (vtkIdType i = 0; i < centres->GetNumberOfPoints(); ++i) {
@@ -100,7 +100,7 @@ void expect_at_rest(const Pour& p) {
       EXPECT_GT(x[a], d.min[a]) << "particle " << i;
       EXPECT_LT(x[a], d.max[a]) << "particle " << i;
     }
-    EXPECT_GT(x[2], d.min.z() + 0.5 * p.scene.particles.dilation_fraction * 0.005) << i;
+    EXPECT_GT(x[2], d.min.z() + 0.5 * p.scene.bodies.dilation_fraction * 0.005) << i;
   }
 }
 
