@@ -1,5 +1,6 @@
 #include "solver/scene/particles_parser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -330,7 +331,8 @@ void finish_dem(const json& numerics, Scene& scene) {
                        "at most numerics.dt = " + format_number(dt) + " s (DEM sub-steps)");
     p.sub_steps = dem::dem_sub_steps(dt, p.dem_dt);
   } else {
-    p.sub_steps = static_cast<long long>(std::ceil(dt / allowed * (1 - 1e-12)));
+    // Only fixed bodies: nothing moves, the critical step is infinite; one sub-step per step.
+    p.sub_steps = std::max(1LL, static_cast<long long>(std::ceil(dt / allowed * (1 - 1e-12))));
     p.dem_dt = dt / static_cast<double>(p.sub_steps);
   }
   // The DEM's own consistency checks (periodic lengths against the particle size, materials).

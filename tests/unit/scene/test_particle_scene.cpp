@@ -166,6 +166,22 @@ TEST(ParticleScene, FreeFallFollowsTheParabola) {
   EXPECT_EQ(sim.body_totals().dem_steps, 40 * s.bodies.sub_steps);
 }
 
+// Only fixed bodies (e.g. obstacles in a solute cloud): the critical DEM step is infinite, so the
+// default DEM step is one sub-step per step (it was dt / 0 = inf, and the scene was refused).
+TEST(ParticleScene, OnlyFixedBodiesTakeOneSubStep) {
+  json scene = particle_scene();
+  scene["particles"].erase("fill");
+  scene["particles"]["bodies"] =
+      json::parse(R"([{"shape": "ball", "position": [0.02, 0.02, 0.03], "fixed": true}])");
+  const Scene s = build_scene(scene, ".");
+  EXPECT_EQ(s.bodies.sub_steps, 1);
+  EXPECT_DOUBLE_EQ(s.bodies.dem_dt, s.numerics.dt);
+  Simulation sim(s);
+  for (int k = 0; k < 5; ++k) sim.advance();
+  EXPECT_EQ(sim.dem()->bodies().position[0], Vec3(0.02, 0.02, 0.03));  // fixed: never moves
+  sim.check_state();
+}
+
 // The tightened bounding radius must still contain every core surface point: checked on 20000
 // random directions (not the Fibonacci rays it was computed from) for the shipped shapes.
 TEST(ParticleScene, TightBoundingRadiusBoundsTheShapes) {
