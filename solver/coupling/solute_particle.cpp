@@ -78,6 +78,32 @@ SurfaceProjection surface_point(const Metaball& m, const Vec3& x) {
   return s;
 }
 
+// The uniform cell grid of the bodies' covering spheres, for the first pass.
+struct NearGrid {
+  double origin[3] = {0.0, 0.0, 0.0};
+  double last_cell[3] = {0.0, 0.0, 0.0};  // dims - 1
+  int dims[3] = {1, 1, 1};
+  double inv_cell = 1.0;
+  const std::int32_t* occupied = nullptr;  // 1 where a cell meets a covering sphere
+};
+
+// The first pass's grid is this many times finer than the cell list; covering spheres grown by
+// this relative margin there.
+constexpr double kNearRefinement = 2.0;
+constexpr double kNearMargin = 1e-3;
+
+// Periodic images as unwrapped_end does it (half = +inf on a non-periodic axis: no change).
+inline double unwrap_axis(double p, double f, double length, double half) {
+  f = f - p > half ? f - length : f;
+  return p - f > half ? f + length : f;
+}
+
+// Lower cell index of a coordinate l already known to lie in [0, dims): NaN-safe clamp.
+inline int clamped_cell(double l, double last) {
+  const double c = l > 0.0 ? l : 0.0;
+  return static_cast<int>(c < last ? c : last);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -107,6 +133,18 @@ class SoluteBodyInteraction::StepBodies {
   const BodyFrame& before(std::size_t b) const { return before_[b]; }
   const BodyFrame& after(std::size_t b) const { return after_[b]; }
   bool moved(std::size_t b) const { return moved_[b] != 0; }
+  // Whether world point x lies outside body b's covering sphere grown by kNearMargin: then
+  // outside its bounding sphere at t and at t + dt, where f < 1.
+  bool far_from(std::size_t b, const Vec3& x) const {
+    return (x - cover_centre_[b]).squaredNorm() > cover_radius2_[b];
+  }
+
+  // The fine occupancy grid of the first pass (collect_near).
+  NearGrid near_grid() const {
+    NearGrid g = near_;
+    g.occupied = near_occupied_.data();
+    return g;
+  }
 
   // Body indices (ascending, unique) whose covering sphere may meet the box [lo, hi]: a view
   // into the cell list when the box lies in one cell (the common case), else collected in `out`.
@@ -140,15 +178,21 @@ class SoluteBodyInteraction::StepBodies {
 
  private:
   void build_cells(const BodyPoses& before, const BodyPoses& after);
+  void build_near_grid(const std::vector<Vec3>& centre, const std::vector<double>& radius,
+                       const Vec3& lo, const Vec3& hi, double cell);
 
   const std::vector<Metaball>& shapes_;
   std::vector<BodyFrame> before_, after_;
   std::vector<const Metaball*> shape_;
   std::vector<std::uint8_t> moved_;
+  std::vector<Vec3> cover_centre_;     // covering sphere of both poses
+  std::vector<double> cover_radius2_;  // its radius grown by kNearMargin, squared
   Vec3 origin_ = Vec3::Zero();
   double inv_cell_ = 1.0;
   int dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, items_;  // CSR: cell c holds items_[start_[c], start_[c+1])
+  NearGrid near_;                             // occupied: near_occupied_
+  std::vector<std::int32_t> near_occupied_;   // 1 where a fine cell meets a covering sphere
 };
 
 void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
@@ -196,6 +240,51 @@ void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
   for (std::size_t b = 0; b < n; ++b)  // ascending b: each cell's list is sorted
     for_cells(b, [&](std::size_t c) { items_[fill[c]++] = static_cast<std::uint32_t>(b); });
+  cover_centre_ = centre;
+  cover_radius2_.resize(n);
+  for (std::size_t b = 0; b < n; ++b)
+    cover_radius2_[b] = radius[b] * (1.0 + kNearMargin) * (radius[b] * (1.0 + kNearMargin));
+  build_near_grid(centre, radius, lo, hi, cell / kNearRefinement);
+}
+
+// Occupancy of cells `cell` wide over [lo, hi]: 1 where the cell box meets a covering sphere
+// grown by kNearMargin (rounding of the frame maps). A point in an empty cell, or outside the
+// grid, lies outside every covering sphere, so outside every body's bounding sphere at t and at
+// t + dt (the covering sphere holds both), where f < 1 (Metaball::bounding_radius).
+void SoluteBodyInteraction::StepBodies::build_near_grid(const std::vector<Vec3>& centre,
+                                                        const std::vector<double>& radius,
+                                                        const Vec3& lo, const Vec3& hi,
+                                                        double cell) {
+  const Vec3 extent = hi - lo;
+  while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 22)) cell *= 2;
+  std::size_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    near_.origin[a] = lo[a];
+    near_.dims[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
+    near_.last_cell[a] = near_.dims[a] - 1;
+    cells *= static_cast<std::size_t>(near_.dims[a]);
+  }
+  near_.inv_cell = 1.0 / cell;
+  near_occupied_.assign(cells, 0);
+  for (std::size_t b = 0; b < centre.size(); ++b) {
+    const double r = radius[b] * (1.0 + kNearMargin);
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] =
+          std::clamp(static_cast<int>((centre[b][a] - r - lo[a]) / cell) - 1, 0, near_.dims[a] - 1);
+      c1[a] =
+          std::clamp(static_cast<int>((centre[b][a] + r - lo[a]) / cell) + 1, 0, near_.dims[a] - 1);
+    }
+    for (int k = c0[2]; k <= c1[2]; ++k)
+      for (int j = c0[1]; j <= c1[1]; ++j)
+        for (int i = c0[0]; i <= c1[0]; ++i) {
+          const Vec3 box_lo = lo + cell * Vec3(i, j, k);
+          const Vec3 nearest = centre[b].cwiseMax(box_lo).cwiseMin(box_lo + Vec3::Constant(cell));
+          if ((nearest - centre[b]).norm() <= r)
+            near_occupied_[i + static_cast<std::size_t>(near_.dims[0]) *
+                                   (j + static_cast<std::size_t>(near_.dims[1]) * k)] = 1;
+        }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -306,6 +395,8 @@ bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i
   bool hit_start_inside = false, any_start_inside = false;
   Vec3 hit_pb, hit_fb;
   for (const std::uint32_t b : candidates) {
+    // Both ends outside the covering sphere: neither inside at t or t + dt (nothing to count).
+    if (bodies.far_from(b, xp) && bodies.far_from(b, xf)) continue;
     const Metaball& m = bodies.shape(b);
     const Vec3 pb = bodies.before(b).body(xp), fb = bodies.after(b).body(xf);
     if (segment_distance(pb, fb, m.bounding_centre()) > m.bounding_radius()) continue;
@@ -383,6 +474,49 @@ void SoluteBodyInteraction::apply_faces(SoluteParticles& p, std::size_t i,
   }
 }
 
+// Occupancy of point (x, y, z) in the fine grid: 0 outside the grid or in an empty cell.
+inline std::int32_t near_occupied(const NearGrid& g, double x, double y, double z) {
+  const double lx = (x - g.origin[0]) * g.inv_cell, ly = (y - g.origin[1]) * g.inv_cell,
+               lz = (z - g.origin[2]) * g.inv_cell;
+  const std::int32_t in_grid = (lx >= 0.0) & (lx < g.dims[0]) & (ly >= 0.0) & (ly < g.dims[1]) &
+                               (lz >= 0.0) & (lz < g.dims[2]);
+  const std::int32_t cell =
+      clamped_cell(lx, g.last_cell[0]) +
+      g.dims[0] * (clamped_cell(ly, g.last_cell[1]) + g.dims[1] * clamped_cell(lz, g.last_cell[2]));
+  return in_grid & g.occupied[cell];
+}
+
+// First pass over particles [from, from + count): the offsets (ascending) of those with x_p or
+// x_f (the periodic image unwrapped_end gives) in an occupied cell of the fine grid. The others
+// lie outside every body's bounding sphere at t and t + dt: type I, which classify_and_treat
+// would leave alone without counting anything. Branch-free, so that it vectorises.
+std::size_t SoluteBodyInteraction::collect_near(const SoluteParticles& p, std::size_t from,
+                                                std::size_t count, const StepBodies& bodies,
+                                                std::uint32_t* near) const {
+  const NearGrid g = bodies.near_grid();
+  double length[3], half[3];
+  for (int a = 0; a < 3; ++a) {
+    length[a] = domain_.hi[a] - domain_.lo[a];
+    half[a] = domain_.periodic(a) ? 0.5 * length[a] : std::numeric_limits<double>::infinity();
+  }
+  const double *px = p.x_prev.data() + from, *py = p.y_prev.data() + from,
+               *pz = p.z_prev.data() + from;
+  const double *fx = p.x.data() + from, *fy = p.y.data() + from, *fz = p.z.data() + from;
+  std::int32_t flag[kBlock];
+  for (std::size_t j = 0; j < count; ++j) {
+    const double ux = unwrap_axis(px[j], fx[j], length[0], half[0]);
+    const double uy = unwrap_axis(py[j], fy[j], length[1], half[1]);
+    const double uz = unwrap_axis(pz[j], fz[j], length[2], half[2]);
+    flag[j] = near_occupied(g, px[j], py[j], pz[j]) | near_occupied(g, ux, uy, uz);
+  }
+  std::size_t n_near = 0;
+  for (std::size_t j = 0; j < count; ++j) {
+    near[n_near] = static_cast<std::uint32_t>(j);
+    n_near += static_cast<std::size_t>(flag[j]);
+  }
+  return n_near;
+}
+
 SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const BodyPoses& before,
                                              const BodyPoses& after, std::uint64_t step,
                                              SoluteLedger& ledger) const {
@@ -396,9 +530,15 @@ SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const B
   std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
   for_each_chunk(static_cast<index_t>(particles.size()), [&](index_t begin, index_t end) {
     ParticleScratch work;
-    for (index_t i = begin; i < end; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (classify_and_treat(particles, k, bodies, step, work)) apply_faces(particles, k, work);
+    std::uint32_t near[kBlock];
+    for (index_t first = begin; first < end; first += kBlock) {
+      const auto from = static_cast<std::size_t>(first);
+      const std::size_t count = std::min<std::size_t>(kBlock, static_cast<std::size_t>(end) - from);
+      const std::size_t n_near = collect_near(particles, from, count, bodies, near);
+      for (std::size_t j = 0; j < n_near; ++j) {
+        const std::size_t k = from + near[j];
+        if (classify_and_treat(particles, k, bodies, step, work)) apply_faces(particles, k, work);
+      }
     }
     // Integer sums and maxima: the merge order does not change the result.
     const std::lock_guard<std::mutex> lock(merge);

@@ -103,6 +103,9 @@ class SoluteBodyInteraction {
                SoluteBodyStats& st) const;
   Vec3 refill(const StepBodies& bodies, std::size_t b, const Vec3& fb, std::uint64_t id,
               std::uint64_t step, ParticleScratch& work, SoluteBodyStats& st) const;
+  static constexpr std::size_t kBlock = 256;  // particles per first-pass block
+  std::size_t collect_near(const SoluteParticles& p, std::size_t from, std::size_t count,
+                           const StepBodies& bodies, std::uint32_t* near) const;
   bool classify_and_treat(SoluteParticles& p, std::size_t i, const StepBodies& bodies,
                           std::uint64_t step, ParticleScratch& work) const;
   void settle_outside(const StepBodies& bodies, Vec3& end, ParticleScratch& work) const;

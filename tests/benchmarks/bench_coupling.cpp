@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,19 @@ struct BodySet {
   }
 };
 
+// FNV-1a over the bits of the final positions, modulo a 6-digit prime (the table prints 6
+// digits): equal numbers mean bit-identical results of two builds (up to a 1e-6 chance).
+double position_checksum(const SoluteParticles& p) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::vector<double>* v : {&p.x, &p.y, &p.z})
+    for (const double d : *v) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &d, sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+    }
+  return static_cast<double>(h % 999983);
+}
+
 const BodySet& bodies() {
   static const BodySet set;
   return set;
@@ -102,6 +116,7 @@ void coupled_walk(benchmark::State& state, bool with_bodies, int threads) {
   if (!ledger.balanced()) state.SkipWithError("solute ledger not balanced");
   const double rate = static_cast<double>(p.size()) * state.iterations() / seconds;
   state.counters["rate [Mparticle-steps/s]"] = rate * 1e-6;
+  state.counters["positions checksum"] = position_checksum(p);
   if (with_bodies) {
     const double per_step = 1.0 / state.iterations();
     state.counters["type IV per step"] = stats.outside_inside * per_step;
