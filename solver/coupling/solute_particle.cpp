@@ -78,18 +78,18 @@ SurfaceProjection surface_point(const Metaball& m, const Vec3& x) {
   return s;
 }
 
-// The uniform cell grid of the bodies' covering spheres, for the first pass.
+// The first pass's uniform grid over the bodies' covering spheres (finer than the cell list).
 struct NearGrid {
   double origin[3] = {0.0, 0.0, 0.0};
   double last_cell[3] = {0.0, 0.0, 0.0};  // dims - 1
   int dims[3] = {1, 1, 1};
   double inv_cell = 1.0;
-  const std::int32_t* occupied = nullptr;  // 1 where a cell meets a covering sphere
+  const std::uint32_t* occupied = nullptr;  // bit c set where cell c meets a covering sphere
 };
 
 // The first pass's grid is this many times finer than the cell list; covering spheres grown by
 // this relative margin there.
-constexpr double kNearRefinement = 2.0;
+constexpr double kNearRefinement = 4.0;
 constexpr double kNearMargin = 1e-3;
 
 // Periodic images as unwrapped_end does it (half = +inf on a non-periodic axis: no change).
@@ -192,7 +192,7 @@ class SoluteBodyInteraction::StepBodies {
   int dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, items_;  // CSR: cell c holds items_[start_[c], start_[c+1])
   NearGrid near_;                             // occupied: near_occupied_
-  std::vector<std::int32_t> near_occupied_;   // 1 where a fine cell meets a covering sphere
+  std::vector<std::uint32_t> near_occupied_;  // bit c: fine cell c meets a covering sphere
 };
 
 void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
@@ -247,7 +247,7 @@ void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
   build_near_grid(centre, radius, lo, hi, cell / kNearRefinement);
 }
 
-// Occupancy of cells `cell` wide over [lo, hi]: 1 where the cell box meets a covering sphere
+// Occupancy bits of cells `cell` wide over [lo, hi]: set where the cell box meets a covering sphere
 // grown by kNearMargin (rounding of the frame maps). A point in an empty cell, or outside the
 // grid, lies outside every covering sphere, so outside every body's bounding sphere at t and at
 // t + dt (the covering sphere holds both), where f < 1 (Metaball::bounding_radius).
@@ -265,7 +265,7 @@ void SoluteBodyInteraction::StepBodies::build_near_grid(const std::vector<Vec3>&
     cells *= static_cast<std::size_t>(near_.dims[a]);
   }
   near_.inv_cell = 1.0 / cell;
-  near_occupied_.assign(cells, 0);
+  near_occupied_.assign(cells / 32 + 1, 0);
   for (std::size_t b = 0; b < centre.size(); ++b) {
     const double r = radius[b] * (1.0 + kNearMargin);
     int c0[3], c1[3];
@@ -280,9 +280,10 @@ void SoluteBodyInteraction::StepBodies::build_near_grid(const std::vector<Vec3>&
         for (int i = c0[0]; i <= c1[0]; ++i) {
           const Vec3 box_lo = lo + cell * Vec3(i, j, k);
           const Vec3 nearest = centre[b].cwiseMax(box_lo).cwiseMin(box_lo + Vec3::Constant(cell));
+          const std::size_t c = i + static_cast<std::size_t>(near_.dims[0]) *
+                                        (j + static_cast<std::size_t>(near_.dims[1]) * k);
           if ((nearest - centre[b]).norm() <= r)
-            near_occupied_[i + static_cast<std::size_t>(near_.dims[0]) *
-                                   (j + static_cast<std::size_t>(near_.dims[1]) * k)] = 1;
+            near_occupied_[c >> 5] |= std::uint32_t{1} << (c & 31);
         }
   }
 }
@@ -474,8 +475,10 @@ void SoluteBodyInteraction::apply_faces(SoluteParticles& p, std::size_t i,
   }
 }
 
+namespace {
+
 // Occupancy of point (x, y, z) in the fine grid: 0 outside the grid or in an empty cell.
-inline std::int32_t near_occupied(const NearGrid& g, double x, double y, double z) {
+std::int32_t near_occupied(const NearGrid& g, double x, double y, double z) {
   const double lx = (x - g.origin[0]) * g.inv_cell, ly = (y - g.origin[1]) * g.inv_cell,
                lz = (z - g.origin[2]) * g.inv_cell;
   const std::int32_t in_grid = (lx >= 0.0) & (lx < g.dims[0]) & (ly >= 0.0) & (ly < g.dims[1]) &
@@ -483,8 +486,10 @@ inline std::int32_t near_occupied(const NearGrid& g, double x, double y, double 
   const std::int32_t cell =
       clamped_cell(lx, g.last_cell[0]) +
       g.dims[0] * (clamped_cell(ly, g.last_cell[1]) + g.dims[1] * clamped_cell(lz, g.last_cell[2]));
-  return in_grid & g.occupied[cell];
+  return in_grid & static_cast<std::int32_t>(g.occupied[cell >> 5] >> (cell & 31));
 }
+
+}  // namespace
 
 // First pass over particles [from, from + count): the offsets (ascending) of those with x_p or
 // x_f (the periodic image unwrapped_end gives) in an occupied cell of the fine grid. The others
