@@ -28,8 +28,7 @@ const SoluteParticles& StepView::solutes() const {
 }
 
 const std::vector<double>& StepView::concentration() const {
-  static const std::vector<double> kNoField;
-  return simulation_.scene().solute.enabled ? simulation_.concentration() : kNoField;
+  return simulation_.concentration();
 }
 
 FluidFields StepView::fluid() const {

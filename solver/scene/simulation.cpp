@@ -112,7 +112,8 @@ void Simulation::run_stage(int stage, void (Simulation::*body)()) {
 
 void Simulation::step_fluid() {
   fluid_->step();  // NumericalError (exit 3) from the guard
-  // The velocity of the new step, for the solute stage.
+  // The velocity the kernel wrote while colliding, i.e. that of the state at t: Eq. 2's explicit
+  // step for the solute stage (the sampler only wraps the solver's arrays).
   if (scene_.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
 }
 
@@ -182,7 +183,7 @@ void Simulation::inject_sources() {
 }
 
 const std::vector<double>& Simulation::concentration() {
-  if (binned_step_ == step_) return concentration_;
+  if (binned_step_ == step_ || !scene_.solute.enabled) return concentration_;  // empty: no solute
   rwmi::bin_concentration(solutes_, scene_.solute.mass_per_particle, grid_, scene_.solute.binning,
                           concentration_);
   // solute.concentration_volume = "fluid": divide by the fluid volume (1 - eps_n) dx^3 of each

@@ -62,7 +62,7 @@ class Simulation {
 
   void advance();  // one time step: the stages above, in order
   // Concentration (kg/m^3) on the nodes, Eq. 16, with the scene's binning; binned on the first
-  // call of a step, then cached.
+  // call of a step, then cached. Empty without solute.
   const std::vector<double>& concentration();
   // Throws NumericalError unless injected = present + left + removed, and when a solute
   // particle position or a body's position or velocity is not finite.
