@@ -121,7 +121,7 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
   const bool first = last_.empty();
   if (first) {
     solid_of_.assign(now.size(), {});
-    links_.assign(now.size(), {});
+    fluid_.particle_link_groups().assign(now.size(), {});
     spare_links_.assign(now.size(), {});
     link_evaluations_.assign(now.size(), 0);
   }
@@ -145,12 +145,12 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
   lap(stats_.refill_s);
   reset_solid_boundary(now, first);
   lap(stats_.reset_s);
-  fluid_.set_link_groups(links_);
+  fluid_.commit_link_groups();
   lap(stats_.handoff_s);
   stats_.covered = covered_.size();
   stats_.uncovered = uncovered_.size();
   for (std::size_t b = 0; b < now.size(); ++b) {
-    stats_.links += links_[b].links.size();
+    stats_.links += links()[b].links.size();
     stats_.solid_nodes += solid_of_[b].size();
   }
   last_.assign(1, now);
@@ -284,7 +284,7 @@ void FluidParticleCoupling::reset_solid_boundary(const BodyKinematics& now, bool
 }
 
 void FluidParticleCoupling::forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
-  const std::size_t n = links_.size();
+  const std::size_t n = links().size();
   force.assign(n, Vec3::Zero());
   torque.assign(n, Vec3::Zero());
   if (fluid_.link_momentum().size() != n) return;  // before the first update

@@ -97,8 +97,9 @@ class FluidParticleCoupling {
   // Body id of each node (-1: fluid), on the lattice's node order.
   const std::vector<std::int32_t>& node_owner() const { return owner_; }
   const MappingStats& stats() const { return stats_; }
-  // The links of each body as last handed to the lattice (one group per body).
-  const std::vector<lbm::LinkGroup>& links() const { return links_; }
+  // The links of each body as last committed to the lattice (one group per body; the coupling
+  // builds them in the lattice's own storage, no copy).
+  const std::vector<lbm::LinkGroup>& links() const { return fluid_.link_groups(); }
   const FluidParticleParams& params() const { return params_; }
 
   // Nodes whose owner disagrees with "f >= c0 for some body" at the node centre at `now`
@@ -158,7 +159,6 @@ class FluidParticleCoupling {
   std::vector<BodyBounds> bounds_;  // per shape
   std::vector<std::int32_t> owner_;
   std::vector<std::vector<index_t>> solid_of_;  // per body: its solid nodes
-  std::vector<lbm::LinkGroup> links_;           // per body
   // The last update's links while the new ones are built (swapped buffers).
   std::vector<std::vector<lbm::BoundaryLink>> spare_links_;
   std::vector<std::vector<NodeTest>> tests_;     // classification buffers, one per body

@@ -175,9 +175,11 @@ namespace {
 
 // Newton on g(t) = f(a + t d) - c0 from t, with g' = grad f . d, kept inside the shrinking
 // bracket (0, 1] (g(0) < 0 <= g(1) by the classification of the link's ends; a step that leaves
-// the bracket bisects), until |g| < 1e-7 c0 or a step is below accept_step: Newton converges
-// quadratically, the error after a step s is ~ s^2 g''/(2 g') ~ 1.5 s^2 / a (a the body's
-// radius in nodes).
+// the bracket bisects), until |g| < 1e-7 c0 or a step is below accept_step on a link within 75
+// degrees of the surface normal: Newton converges quadratically, the error after a step s is
+// ~ s^2 g''/(2 g'), about 1.5 s^2 / (a cos^2) for a body of radius a nodes and a link at an angle
+// to the normal with cosine cos >= 1/4 (16 (grad f . d)^2 >= |grad f|^2 |d|^2); a link more
+// nearly tangent (small g') iterates to the residual.
 double newton_on_segment(const Metaball& shape, const Vec3& a, const Vec3& d, double c0, double t,
                          double accept_step, std::uint64_t& evaluations) {
   double lo = 0.0, hi = 1.0;
@@ -187,9 +189,11 @@ double newton_on_segment(const Metaball& shape, const Vec3& a, const Vec3& d, do
     const double g = vg.value - c0;
     if (std::abs(g) < 1e-7 * c0) break;
     (g < 0.0 ? lo : hi) = t;
-    double next = t - g / vg.gradient.dot(d);
+    const double slope = vg.gradient.dot(d);
+    double next = t - g / slope;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool converged = std::abs(next - t) < accept_step;
+    const bool near_normal = 16.0 * slope * slope >= vg.gradient.squaredNorm() * d.squaredNorm();
+    const bool converged = near_normal && std::abs(next - t) < accept_step;
     t = next;
     if (converged) break;
   }
@@ -213,12 +217,14 @@ double FluidParticleCoupling::wall_fraction(const Metaball& shape, const Vec3& a
 }
 
 // The same started from the q the link had at the last update (bodies move a fraction of a node
-// per step), to a last step below 1e-3 (error < 1e-6): neither end value is needed; one or two
-// steps on the typical link.
+// per step, so the start is ~1e-2 off), to a last step below 1e-2 (error ~1.5 s^2 / (a cos^2) <
+// 1e-4 at a >= 2 nodes for a link within 60 degrees of the normal, < 4e-4 within 75: a wall
+// position far more accurate than the scheme's): neither end value is needed; one step on the
+// typical link.
 double FluidParticleCoupling::wall_fraction_from(const Metaball& shape, const Vec3& a,
                                                  const Vec3& d, double start,
                                                  std::uint64_t& evaluations) const {
-  return newton_on_segment(shape, a, d, params_.surface_value, std::clamp(start, 1e-6, 1.0), 1e-3,
+  return newton_on_segment(shape, a, d, params_.surface_value, std::clamp(start, 1e-6, 1.0), 1e-2,
                            evaluations);
 }
 
@@ -233,7 +239,7 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
   const Vec3 centre = pose.to_world(bb.centre);
   const double deep = bb.inner - 1.75 * dx_;
   const lbm::LinkRule rule = link_rule(params_.rule);
-  std::vector<lbm::BoundaryLink>& links = links_[b].links;
+  std::vector<lbm::BoundaryLink>& links = fluid_.particle_link_groups()[b].links;
   // The last update's links, in the same (x_s, d) order (x_s is a link's partner), to start
   // each q from its old value; the two buffers swap: no allocation per update.
   std::vector<lbm::BoundaryLink>& old = spare_links_[b];

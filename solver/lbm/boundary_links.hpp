@@ -40,13 +40,18 @@ struct BoundaryLink {
   double q = 0.5;                     // wall distance along e_dir in units of |e_dir| (0, 1]
   Vec3 wall_velocity = Vec3::Zero();  // lattice units
   LinkRule rule = LinkRule::kInterpolated;
-  double wall_density = 1.0;  // anti-bounce-back only, lattice units
-  Vec3 arm = Vec3::Zero();    // particle links: wall point minus body centre, lattice units
   bool second_node = true;    // whether node - e_dir may serve as the second fluid node (the
                               // coupling clears it where that node is inside a body)
+  double wall_density = 1.0;  // anti-bounce-back only, lattice units
+  Vec3 arm = Vec3::Zero();    // particle links: wall point minus body centre, lattice units
   // node + e_dir and node - e_dir, when the caller knows them and neither crosses a domain face
   // (-1: the solver computes them).
   index_t partner = -1, minus = -1;
+  // Filled in by the solver when the links are committed: the second fluid node (node - e_dir,
+  // or -1 where there is none) and, for velocity_interpolated links, the rows of the per-step
+  // moments table it reads.
+  index_t back = -1;
+  std::int32_t moment_node = -1, moment_back = -1;
 };
 
 // A set of links whose momentum exchange is reported together (one particle, one face).

@@ -4,8 +4,10 @@
 // kernel with the momentum exchange. Included by lattice_solver_{float,double}.cpp only.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "solver/common/error.hpp"
@@ -58,12 +60,11 @@ void LatticeSolver<T>::rebuild_links() {
   std::stable_sort(fixed_links_.begin(), fixed_links_.end(),
                    [](const Link& a, const Link& b) { return a.dir < b.dir; });
   split_plain_links();
-  links_ = fixed_links_;
-  first_particle_link_ = static_cast<index_t>(links_.size());
-  moment_nodes_.clear();
-  particle_groups_ = 0;
-  group_momentum_.clear();
-  group_torque_.clear();
+  fuse_particle_writes_ = std::none_of(fixed_links_.begin(), fixed_links_.end(), [](const Link& l) {
+    return l.rule == LinkRule::kAntiBounceBack;
+  });
+  particle_links_.clear();
+  commit_link_groups();
 }
 
 // Runs of solid nodes along x; the row ends x = 0 and N_x - 1 (x-wrapped in the odd step) are
@@ -118,7 +119,7 @@ typename LatticeSolver<T>::Link LatticeSolver<T>::face_or_solid_link(index_t n, 
   l.minus = back;
   l.q = T(0.5);
   l.dir = static_cast<std::int8_t>(dir);
-  l.rho_w = T(1);
+  l.wall_density = T(1);
   l.rule = LinkRule::kBounceBack;
   l.group = detail::kSolidGroup;
   if (face < 0) return l;
@@ -126,10 +127,11 @@ typename LatticeSolver<T>::Link LatticeSolver<T>::face_or_solid_link(index_t n, 
   const auto& u = config_.units;
   l.group = face;
   if (b.kind == BoundaryKind::kMovingWall || b.kind == BoundaryKind::kVelocityInlet)
-    for (int a = 0; a < 3; ++a) l.uw[a] = static_cast<T>(u.velocity_to_lattice(b.velocity[a]));
+    for (int a = 0; a < 3; ++a)
+      l.wall_velocity[a] = static_cast<T>(u.velocity_to_lattice(b.velocity[a]));
   if (b.kind == BoundaryKind::kPressureOutlet) {
     l.rule = LinkRule::kAntiBounceBack;
-    l.rho_w = static_cast<T>(1.0 + b.pressure / u.pressure_to_si(1.0) / kCs2);
+    l.wall_density = static_cast<T>(1.0 + b.pressure / u.pressure_to_si(1.0) / kCs2);
   }
   return l;
 }
@@ -145,27 +147,43 @@ void LatticeSolver<T>::set_solid(const std::vector<std::uint8_t>& solid) {
 }
 
 template <class T>
-typename LatticeSolver<T>::Link LatticeSolver<T>::particle_link(const BoundaryLink& b,
-                                                                int group) const {
-  Link l{};
-  l.node = b.node;
-  l.dir = static_cast<std::int8_t>(b.dir);
-  l.q = static_cast<T>(b.q);
-  for (int a = 0; a < 3; ++a) {
-    l.uw[a] = static_cast<T>(b.wall_velocity[a]);
-    l.arm[a] = static_cast<T>(b.arm[a]);
+bool LatticeSolver<T>::valid_particle_link(const BoundaryLink& b) const {
+  return b.node >= 0 && b.node < nodes_ && b.dir >= 1 && b.dir < kQ && b.q > 0 && b.q <= 1 &&
+         b.partner < nodes_ && b.minus < nodes_;
+}
+
+template <class T>
+void LatticeSolver<T>::refuse_particle_link(const BoundaryLink& b) const {
+  throw InputError("coupling.links",
+                   "node " + std::to_string(b.node) + " dir " + std::to_string(b.dir) + " q " +
+                       format_number(b.q),
+                   "node in [0, N), dir in 1..18, q in (0, 1]");
+}
+
+// Calls fn(g, j0, j1) for the pieces [j0, j1) of particle group g that make up particle links
+// [k0, k1) of the flat order (k counted from the first particle link).
+template <class T>
+template <class Fn>
+void LatticeSolver<T>::for_particle_links(index_t k0, index_t k1, Fn&& fn) const {
+  const index_t base = particle_offset_[0], groups = static_cast<index_t>(particle_links_.size());
+  index_t g = std::upper_bound(particle_offset_.begin(), particle_offset_.end(), base + k0) -
+              particle_offset_.begin() - 1;
+  for (; g < groups && particle_offset_[g] < base + k1; ++g) {
+    const index_t j0 = std::max(base + k0, particle_offset_[g]) - particle_offset_[g];
+    const index_t j1 = std::min(base + k1, particle_offset_[g + 1]) - particle_offset_[g];
+    if (j0 < j1) fn(g, j0, j1);
   }
-  l.rho_w = static_cast<T>(b.wall_density);
-  l.rule = b.rule;
-  l.group = detail::kFirstParticleGroup + group;
-  l.moment_node = l.moment_back = -1;
+}
+
+// The fields a valid link leaves to the solver: x + e_d and x - e_d on the torus where the
+// caller did not give them (decoded from the coordinates), and the second fluid node.
+template <class T>
+void LatticeSolver<T>::complete_particle_link(BoundaryLink& b) const {
+  b.moment_node = b.moment_back = -1;
   if (b.partner >= 0 && b.minus >= 0) {  // given by the caller, inside the domain
-    l.partner = b.partner;
-    l.minus = b.minus;
-    l.back = (!b.second_node || solid_[b.minus]) ? -1 : b.minus;
-    return l;
+    b.back = (!b.second_node || solid_[b.minus]) ? -1 : b.minus;
+    return;
   }
-  // x + e_d and x - e_d from the coordinates, decoded once.
   using detail::wrap;
   const index_t nx = n_[0], ny = n_[1];
   int c[3];
@@ -178,47 +196,57 @@ typename LatticeSolver<T>::Link LatticeSolver<T>::particle_link(const BoundaryLi
     back_outside = back_outside || (!config_.periodic(a) && (t < 0 || t >= n_[a]));
     bwd[a] = wrap(t, n_[a]);
   }
-  l.partner = fwd[0] + nx * (fwd[1] + ny * static_cast<index_t>(fwd[2]));
-  const index_t back = bwd[0] + nx * (bwd[1] + ny * static_cast<index_t>(bwd[2]));
-  l.back = (!b.second_node || back_outside || solid_[back]) ? -1 : back;
-  l.minus = back;
-  return l;
+  b.partner = fwd[0] + nx * (fwd[1] + ny * static_cast<index_t>(fwd[2]));
+  b.minus = bwd[0] + nx * (bwd[1] + ny * static_cast<index_t>(bwd[2]));
+  b.back = (!b.second_node || back_outside || solid_[b.minus]) ? -1 : b.minus;
 }
 
-// The fixed links, then every group's links in order (converted in parallel).
 template <class T>
 void LatticeSolver<T>::set_link_groups(const std::vector<LinkGroup>& groups) {
-  // Checked first, serially (nothing changes on a bad link; the conversion below runs in
-  // parallel and must not throw).
   for (const LinkGroup& group : groups)
     for (const BoundaryLink& b : group.links)
-      if (b.node < 0 || b.node >= nodes_ || b.dir < 1 || b.dir >= kQ || !(b.q > 0 && b.q <= 1))
-        throw InputError("coupling.links",
-                         "node " + std::to_string(b.node) + " dir " + std::to_string(b.dir) +
-                             " q " + format_number(b.q),
-                         "node in [0, N), dir in 1..18, q in (0, 1]");
-  std::vector<index_t> offset(groups.size() + 1, static_cast<index_t>(fixed_links_.size()));
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    offset[g + 1] = offset[g] + static_cast<index_t>(groups[g].links.size());
-  links_.resize(static_cast<std::size_t>(offset.back()));
-  std::copy(fixed_links_.begin(), fixed_links_.end(), links_.begin());
-  first_particle_link_ = static_cast<index_t>(fixed_links_.size());
-  const index_t groups_n = static_cast<index_t>(groups.size());
-  const bool many = offset.back() - first_particle_link_ >= detail::kSerialLinks;
-  std::vector<char> reads_moments(groups.size(), 0);  // a velocity_interpolated link in g
-  for_each_index_if(many && groups_n > 1, groups_n, [&](index_t g) {
-    const auto& list = groups[g].links;
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      links_[offset[g] + k] = particle_link(list[k], static_cast<int>(g));
-      reads_moments[g] |= list[k].rule == LinkRule::kVelocityInterpolated;
-    }
+      if (!valid_particle_link(b)) refuse_particle_link(b);
+  particle_links_ = groups;
+  commit_link_groups();
+}
+
+// Checks every particle link (in parallel, then the first bad one is named from the calling
+// thread), completes it, and lays the groups out after the fixed links in one flat order.
+template <class T>
+void LatticeSolver<T>::commit_link_groups() {
+  const index_t groups = static_cast<index_t>(particle_links_.size());
+  particle_offset_.assign(groups + 1, static_cast<index_t>(fixed_links_.size()));
+  for (index_t g = 0; g < groups; ++g)
+    particle_offset_[g + 1] =
+        particle_offset_[g] + static_cast<index_t>(particle_links_[g].links.size());
+  const index_t count = particle_offset_.back() - particle_offset_[0];
+  std::atomic<bool> any_bad{false}, reads_moments{false};
+  detail::chunks(count, count < detail::kSerialLinks, [&](index_t k0, index_t k1) {
+    bool bad = false, moments = false;
+    for_particle_links(k0, k1, [&](index_t g, index_t j0, index_t j1) {
+      for (index_t j = j0; j < j1 && !bad; ++j) {
+        BoundaryLink& b = particle_links_[g].links[j];
+        bad = !valid_particle_link(b);
+        if (!bad) complete_particle_link(b);
+        moments = moments || b.rule == LinkRule::kVelocityInterpolated;
+      }
+    });
+    if (bad) any_bad = true;
+    if (moments) reads_moments = true;
   });
+  if (any_bad) {
+    BoundaryLink refused;
+    for (const LinkGroup& group : particle_links_)
+      for (const BoundaryLink& b : group.links)
+        if (!valid_particle_link(b)) refused = b;
+    particle_links_.clear();
+    commit_link_groups();
+    refuse_particle_link(refused);
+  }
   moment_nodes_.clear();
-  if (std::find(reads_moments.begin(), reads_moments.end(), 1) != reads_moments.end())
-    index_moment_nodes();
-  particle_groups_ = static_cast<int>(groups.size());
-  group_momentum_.assign(groups.size(), Vec3::Zero());
-  group_torque_.assign(groups.size(), Vec3::Zero());
+  if (reads_moments) index_moment_nodes();
+  group_momentum_.assign(groups, Vec3::Zero());
+  group_torque_.assign(groups, Vec3::Zero());
 }
 
 // The distinct nodes the velocity_interpolated links read (x and x - e_d), each given a row of
@@ -234,12 +262,12 @@ void LatticeSolver<T>::index_moment_nodes() {
     }
     return moment_row_[n];
   };
-  for (index_t l = first_particle_link_; l < static_cast<index_t>(links_.size()); ++l) {
-    Link& k = links_[l];
-    if (k.rule != LinkRule::kVelocityInterpolated) continue;
-    k.moment_node = row(k.node);
-    k.moment_back = row(k.back);
-  }
+  for (LinkGroup& group : particle_links_)
+    for (BoundaryLink& k : group.links) {
+      if (k.rule != LinkRule::kVelocityInterpolated) continue;
+      k.moment_node = row(k.node);
+      k.moment_back = row(k.back);
+    }
   for (const index_t n : moment_nodes_) moment_row_[n] = -1;
   node_moments_.resize(moment_nodes_.size());
 }
@@ -261,20 +289,45 @@ void LatticeSolver<T>::compute_node_moments() {
 // fluid node streamed into the body) becomes the equilibrium at density 1 and the wall
 // velocity. Its slot: a[opp d][x] after an even kernel, a[d][x + e_d] otherwise.
 template <class T>
-void LatticeSolver<T>::reset_wall_side(View v) {
-  const index_t count = static_cast<index_t>(links_.size()) - first_particle_link_;
-  T* a = a_.data();
+template <typename LatticeSolver<T>::View v>
+void LatticeSolver<T>::reset_wall_side() {
+  const index_t count = particle_offset_.back() - particle_offset_[0];
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t k0, index_t k1) {
-    for (index_t l = first_particle_link_ + k0; l < first_particle_link_ + k1; ++l) {
-      const Link& k = links_[l];
-      const int d = k.dir;
-      const index_t slot =
-          v == View::kAaEven ? kOpp[d] * stride_ + k.node : d * stride_ + k.partner;
-      a[slot] = equilibrium_shifted<T>(d, 1.0, double(k.uw[0]) - 0.5 * force_lb_[0],
-                                       double(k.uw[1]) - 0.5 * force_lb_[1],
-                                       double(k.uw[2]) - 0.5 * force_lb_[2]);
-    }
+    for_particle_links(k0, k1, [&](index_t g, index_t j0, index_t j1) {
+      for (index_t j = j0; j < j1; ++j) {
+        const BoundaryLink& k = particle_links_[g].links[j];
+        if (!writes_in_gather<v>(k)) a_[wall_side_slot<v>(k)] = wall_side_value(k);
+      }
+    });
   });
+}
+
+// The slot of f_d at the solid node x + e_d of particle link k: a[opp d][x] after an even
+// kernel, a[d][x + e_d] otherwise.
+template <class T>
+template <typename LatticeSolver<T>::View v>
+index_t LatticeSolver<T>::wall_side_slot(const BoundaryLink& k) const {
+  return v == View::kAaEven ? kOpp[k.dir] * stride_ + k.node : k.dir * stride_ + k.partner;
+}
+
+template <class T>
+T LatticeSolver<T>::wall_side_value(const BoundaryLink& k) const {
+  return equilibrium_shifted<T>(k.dir, 1.0, k.wall_velocity[0] - 0.5 * force_lb_[0],
+                                k.wall_velocity[1] - 0.5 * force_lb_[1],
+                                k.wall_velocity[2] - 0.5 * force_lb_[2]);
+}
+
+// Whether particle link k writes its incoming value and its wall-side reset during the gather,
+// without the two-phase buffer. Safe when x - e_d is fluid (k.back >= 0): then no other link
+// reads either slot -- the only readers of a[d][x + e_d] and of f_d^*(x)'s slot besides k are
+// the opposite link (x, opp d), which exists only when x - e_d is inside a body, and the
+// anti-bounce-back rule, which reads every population of its node (no such link in the
+// lattice: fuse_particle_writes_).
+template <class T>
+template <typename LatticeSolver<T>::View v, class L>
+bool LatticeSolver<T>::writes_in_gather(const L& k) const {
+  if constexpr (std::is_same_v<L, BoundaryLink>) return fuse_particle_writes_ && k.back >= 0;
+  return false;
 }
 
 // AA path: moves the stationary bounce-back links out of fixed_links_ into the compact copy
@@ -289,8 +342,9 @@ void LatticeSolver<T>::split_plain_links() {
   if (config_.streaming != Streaming::kFast) return;
   std::vector<Link> general;
   for (const Link& l : fixed_links_) {
-    const bool plain = l.rule == LinkRule::kBounceBack && l.uw[0] == T(0) && l.uw[1] == T(0) &&
-                       l.uw[2] == T(0) && l.group < detail::kFirstParticleGroup;
+    const bool plain = l.rule == LinkRule::kBounceBack && l.wall_velocity[0] == T(0) &&
+                       l.wall_velocity[1] == T(0) && l.wall_velocity[2] == T(0) &&
+                       l.group < detail::kFirstParticleGroup;
     if (!plain) {
       general.push_back(l);
       continue;
@@ -311,11 +365,11 @@ void LatticeSolver<T>::split_plain_links() {
 // in order (deterministic for a given thread count).
 template <class T>
 void LatticeSolver<T>::apply_links(View view) {
-  const index_t count = static_cast<index_t>(links_.size());
+  const index_t count = particle_offset_.back();
   link_values_.resize(count);
   link_slots_.resize(count);
   // Per chunk: the momentum of every group, then the torque of every particle group.
-  const int groups = detail::kFirstParticleGroup + 2 * particle_groups_;
+  const int groups = detail::kFirstParticleGroup + 2 * static_cast<int>(particle_links_.size());
   std::mutex partial_lock;
   std::vector<GroupSums> partials;
   if (!moment_nodes_.empty()) {
@@ -346,7 +400,12 @@ void LatticeSolver<T>::apply_links(View view) {
   } else {  // all gathers (general, plain) before all scatters
     apply_plain_links(view == View::kAaEven);
   }
-  reset_wall_side(view);
+  if (view == View::kAaEven)
+    reset_wall_side<View::kAaEven>();
+  else if (view == View::kAaOdd)
+    reset_wall_side<View::kAaOdd>();
+  else
+    reset_wall_side<View::kReference>();
   add_momentum(partials);
 }
 
@@ -393,43 +452,69 @@ void LatticeSolver<T>::apply_plain_links(bool even) {
     }
 }
 
-// Incoming value and slot of links [l0, l1), and their momentum exchange (Wen et al. 2014):
-// dp = (e_d - u_w) f_d^* + (e_d + u_w) f_opp(d)(t+1); particle links without the rest part w_d
-// of both populations (boundary_links.hpp) and with their torque arm x dp.
+// Incoming value and slot of links [l0, l1) of the flat order, and their momentum exchange.
 template <class T>
 template <typename LatticeSolver<T>::View v>
 void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum) {
-  for (index_t l = l0; l < l1; ++l) {
-    const Link& k = links_[l];
-    const int d = k.dir, o = kOpp[d];
-    // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
-    const T fd = v == View::kAaEven  ? a_[o * stride_ + k.node]
-                 : v == View::kAaOdd ? a_[d * stride_ + k.partner]
-                                     : b_[d * stride_ + k.node];
-    const T in = incoming<v>(k, fd);
-    link_values_[l] = in;
-    // The incoming slot f_opp(d)(x): a[d][x + e_d] after an even step, else a[opp d][x].
-    link_slots_[l] = v == View::kAaEven ? d * stride_ + k.partner : o * stride_ + k.node;
-    const bool particle = k.group >= detail::kFirstParticleGroup;
-    const double rest = particle ? 0.0 : kW[d];
-    const double f_out = double(fd) + rest, f_in = double(in) + rest;
-    Vec3 dp;
-    for (int a = 0; a < 3; ++a)
-      dp[a] = (kE[d][a] - double(k.uw[a])) * f_out + (kE[d][a] + double(k.uw[a])) * f_in;
-    sum[k.group] += dp;
-    if (particle)
-      sum[k.group + particle_groups_] +=
-          Vec3(double(k.arm[0]), double(k.arm[1]), double(k.arm[2])).cross(dp);
+  const index_t fixed = static_cast<index_t>(fixed_links_.size());
+  for (index_t l = l0; l < std::min(l1, fixed); ++l)
+    gather_link<v>(fixed_links_[l], l, fixed_links_[l].group, sum);
+  if (l1 <= fixed) return;
+  for_particle_links(std::max(l0, fixed) - fixed, l1 - fixed,
+                     [&](index_t g, index_t j0, index_t j1) {
+                       const auto& list = particle_links_[g].links;
+                       const index_t l = particle_offset_[g];
+                       const int group = detail::kFirstParticleGroup + static_cast<int>(g);
+                       for (index_t j = j0; j < j1; ++j) gather_link<v>(list[j], l + j, group, sum);
+                     });
+}
+
+// Link l's incoming value and slot, and its momentum exchange (Wen et al. 2014):
+// dp = (e_d - u_w) f_d^* + (e_d + u_w) f_opp(d)(t+1); particle links without the rest part w_d
+// of both populations (boundary_links.hpp) and with their torque arm x dp.
+template <class T>
+template <typename LatticeSolver<T>::View v, class L>
+void LatticeSolver<T>::gather_link(const L& k, index_t l, int group, std::vector<Vec3>& sum) {
+  constexpr bool particle = std::is_same_v<L, BoundaryLink>;
+  const int d = k.dir, o = kOpp[d];
+  // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
+  const T fd = v == View::kAaEven  ? a_[o * stride_ + k.node]
+               : v == View::kAaOdd ? a_[d * stride_ + k.partner]
+                                   : b_[d * stride_ + k.node];
+  const T in = incoming<v>(k, fd);
+  // The incoming slot f_opp(d)(x): a[d][x + e_d] after an even step, else a[opp d][x].
+  const index_t slot = v == View::kAaEven ? d * stride_ + k.partner : o * stride_ + k.node;
+  bool written = false;
+  if constexpr (particle) {
+    if (writes_in_gather<v>(k)) {
+      a_[slot] = in;
+      a_[wall_side_slot<v>(k)] = wall_side_value(k);
+      written = true;
+    }
+  }
+  link_values_[l] = in;
+  link_slots_[l] = written ? -1 : slot;
+  const double rest = particle ? 0.0 : kW[d];
+  const double f_out = double(fd) + rest, f_in = double(in) + rest;
+  Vec3 dp;
+  for (int a = 0; a < 3; ++a)
+    dp[a] = (kE[d][a] - double(k.wall_velocity[a])) * f_out +
+            (kE[d][a] + double(k.wall_velocity[a])) * f_in;
+  sum[group] += dp;
+  if constexpr (particle) {
+    const int torque = group + static_cast<int>(particle_links_.size());
+    sum[torque] += Vec3(double(k.arm[0]), double(k.arm[1]), double(k.arm[2])).cross(dp);
   }
 }
 
 // The link rule (boundary_links.hpp): f_opp(d)(x, t+1) from f_d^*(x) = fd.
 template <class T>
-template <typename LatticeSolver<T>::View v>
-T LatticeSolver<T>::incoming(const Link& k, T fd) const {
+template <typename LatticeSolver<T>::View v, class L>
+T LatticeSolver<T>::incoming(const L& k, T fd) const {
   const int d = k.dir;
-  const T w = T(kW[d]);
-  const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+  const T w = T(kW[d]), q = T(k.q);
+  const T eu_w = T(kE[d][0]) * T(k.wall_velocity[0]) + T(kE[d][1]) * T(k.wall_velocity[1]) +
+                 T(kE[d][2]) * T(k.wall_velocity[2]);
   const T moving = T(6) * w * eu_w;
   switch (k.rule) {
     case LinkRule::kBounceBack:
@@ -437,22 +522,24 @@ T LatticeSolver<T>::incoming(const Link& k, T fd) const {
     case LinkRule::kInterpolated: {
       // f_d^*(x - e_d) and f_opp(d)^*(x); after an odd kernel they lie at a[d][x] and
       // a[opp d][x - e_d] (no index arithmetic: x - e_d is the stored `minus`).
-      if (k.q < T(0.5) && k.back >= 0) {
+      if (q < T(0.5) && k.back >= 0) {
         const T behind =
             v == View::kAaOdd ? a_[d * stride_ + k.node] : post_collision(v, d, k.back);
-        return T(2) * k.q * fd + (T(1) - T(2) * k.q) * behind - moving;
+        return T(2) * q * fd + (T(1) - T(2) * q) * behind - moving;
       }
-      if (k.q >= T(0.5)) {
+      if (q >= T(0.5)) {
         const T own = v == View::kAaOdd ? a_[kOpp[d] * stride_ + k.minus]
                                         : post_collision(v, kOpp[d], k.node);
-        return (fd + (T(2) * k.q - T(1)) * own - moving) / (T(2) * k.q);
+        return (fd + (T(2) * q - T(1)) * own - moving) / (T(2) * q);
       }
       return fd - moving;
     }
     case LinkRule::kVelocityInterpolated:
-      return velocity_interpolated<v>(k, fd);
+      if constexpr (std::is_same_v<L, BoundaryLink>) return velocity_interpolated<v>(k, fd);
+      return fd - moving;  // never: only particle links use it (set_link_groups)
     default:
-      return anti_bounce_back<v>(k, fd);
+      if constexpr (std::is_same_v<L, Link>) return anti_bounce_back<v>(k, fd);
+      return fd - moving;  // never: only domain faces use it
   }
 }
 
@@ -490,14 +577,15 @@ void LatticeSolver<T>::post_collision_moments(index_t n, T& rho, T (&u)[3]) cons
 // (q > 1/2), u_d^** interpolates u(x - e_d) and u_w; the non-equilibrium part is that of x.
 template <class T>
 template <typename LatticeSolver<T>::View v>
-T LatticeSolver<T>::velocity_interpolated(const Link& k, T fd) const {
+T LatticeSolver<T>::velocity_interpolated(const BoundaryLink& k, T fd) const {
   const int d = k.dir;
-  const T q = k.q, w = T(kW[d]);
+  const T q = T(k.q), w = T(kW[d]);
+  const T uw[3] = {T(k.wall_velocity[0]), T(k.wall_velocity[1]), T(k.wall_velocity[2])};
   const std::array<T, 4>& mf = node_moments_[k.moment_node];
   const T rho = mf[0], uf[3] = {mf[1], mf[2], mf[3]};
   T uff[3] = {0, 0, 0};
   const bool second = k.back >= 0;
-  const T eu_w = T(kE[d][0]) * k.uw[0] + T(kE[d][1]) * k.uw[1] + T(kE[d][2]) * k.uw[2];
+  const T eu_w = T(kE[d][0]) * uw[0] + T(kE[d][1]) * uw[1] + T(kE[d][2]) * uw[2];
   const T moving = T(6) * w * rho * eu_w;
   if (!second && q <= T(0.5)) return fd - moving;  // halfway
   if (second)
@@ -505,8 +593,8 @@ T LatticeSolver<T>::velocity_interpolated(const Link& k, T fd) const {
   T ud[3];
   for (int a = 0; a < 3; ++a) {
     const T star = q <= T(0.5) ? T(2) * q * uf[a] + (T(1) - T(2) * q) * uff[a]
-                               : ((T(1) - q) * uf[a] + (T(2) * q - T(1)) * k.uw[a]) / q;
-    const T star2 = second ? ((T(1) - q) * uff[a] + T(2) * q * k.uw[a]) / (T(1) + q) : star;
+                               : ((T(1) - q) * uf[a] + (T(2) * q - T(1)) * uw[a]) / q;
+    const T star2 = second ? ((T(1) - q) * uff[a] + T(2) * q * uw[a]) / (T(1) + q) : star;
     ud[a] = star / T(3) + T(2) * star2 / T(3);
   }
   // f_d^eq(rho, u_d) - f_d^eq(rho, u_f): the equilibrium difference of Eq. 24.
@@ -538,15 +626,16 @@ T LatticeSolver<T>::anti_bounce_back(const Link& k, T fd) const {
   for (int a = 0; a < 3; ++a) u[a] = (j[a] - T(0.5) * params_.force[a]) / rho;
   const T eu = T(kE[d][0]) * u[0] + T(kE[d][1]) * u[1] + T(kE[d][2]) * u[2];
   const T u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-  return -fd - T(2) * w + T(2) * w * k.rho_w * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
+  return -fd - T(2) * w + T(2) * w * k.wall_density * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
 }
 
 template <class T>
 void LatticeSolver<T>::scatter_links() {
-  const index_t count = static_cast<index_t>(links_.size());
+  const index_t count = particle_offset_.back();
   T* a = a_.data();
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t l0, index_t l1) {
-    for (index_t l = l0; l < l1; ++l) a[link_slots_[l]] = link_values_[l];
+    for (index_t l = l0; l < l1; ++l)
+      if (link_slots_[l] >= 0) a[link_slots_[l]] = link_values_[l];
   });
 }
 
@@ -557,7 +646,7 @@ void LatticeSolver<T>::add_momentum(std::vector<GroupSums>& partials) {
   for (auto& m : wall_momentum_) m.setZero();
   for (auto& m : group_momentum_) m.setZero();
   for (auto& m : group_torque_) m.setZero();
-  const int torque0 = detail::kFirstParticleGroup + particle_groups_;
+  const int torque0 = detail::kFirstParticleGroup + static_cast<int>(particle_links_.size());
   for (const auto& part : partials)
     for (std::size_t g = 0; g < part.second.size(); ++g) {
       const int gi = static_cast<int>(g);

@@ -39,6 +39,9 @@ class LatticeSolver final : public LbmSolver {
   void step() override;
   void set_solid(const std::vector<std::uint8_t>& solid) override;
   void set_link_groups(const std::vector<LinkGroup>& groups) override;
+  std::vector<LinkGroup>& particle_link_groups() override { return particle_links_; }
+  void commit_link_groups() override;
+  const std::vector<LinkGroup>& link_groups() const override { return particle_links_; }
   double population(int i, index_t n) const override;
   void set_population(int i, index_t n, double f) override;
   void compute_moments(std::vector<double>& rho,
@@ -46,13 +49,13 @@ class LatticeSolver final : public LbmSolver {
   void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) override;
 
  private:
+  // A domain-face or solid-flag link (particle links are BoundaryLinks, kept as committed;
+  // the rules read both through the same field names).
   struct Link {
     index_t node, partner, back;  // x, x + e_d (torus), x - e_d if fluid and inside, else -1
     index_t minus;                // x - e_d on the torus (where f_opp(d)^*(x) lies, odd view)
-    T q, uw[3], rho_w;
-    T arm[3];  // particle links: torque arm (wall point - body centre)
+    T q, wall_velocity[3], wall_density;
     int group;
-    std::int32_t moment_node, moment_back;  // velocity_interpolated: rows of node_moments_
     std::int8_t dir;
     LinkRule rule;
   };
@@ -77,20 +80,33 @@ class LatticeSolver final : public LbmSolver {
   void find_solid_runs();
   int crossed_face(index_t n, int dir) const;  // face crossed by n + e_dir (priority), or -1
   Link face_or_solid_link(index_t n, int dir, int face) const;
-  Link particle_link(const BoundaryLink& b, int group) const;
+  bool valid_particle_link(const BoundaryLink& b) const;
+  [[noreturn]] void refuse_particle_link(const BoundaryLink& b) const;
+  void complete_particle_link(BoundaryLink& b) const;
+  template <class Fn>
+  void for_particle_links(index_t k0, index_t k1, Fn&& fn) const;
   void index_moment_nodes();
   template <View v>
   void compute_node_moments();
-  void reset_wall_side(View v);
+  template <View v>
+  void reset_wall_side();
+  template <View v>
+  index_t wall_side_slot(const BoundaryLink& k) const;
+  T wall_side_value(const BoundaryLink& k) const;
+  template <View v, class L>
+  bool writes_in_gather(const L& k) const;
   void apply_links(View v);
+  // Links [l0, l1) of the flat order: the fixed links, then each particle group in order.
   template <View v>
   void gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum);
-  template <View v>
-  T incoming(const Link& k, T fd) const;
+  template <View v, class L>
+  void gather_link(const L& k, index_t l, int group, std::vector<Vec3>& sum);
+  template <View v, class L>
+  T incoming(const L& k, T fd) const;
   template <View v>
   T anti_bounce_back(const Link& k, T fd) const;
   template <View v>
-  T velocity_interpolated(const Link& k, T fd) const;
+  T velocity_interpolated(const BoundaryLink& k, T fd) const;
   // Density and (Guo-shifted) velocity of node n from its post-collision populations.
   template <View v>
   void post_collision_moments(index_t n, T& rho, T (&u)[3]) const;
@@ -125,13 +141,16 @@ class LatticeSolver final : public LbmSolver {
   std::vector<T> solid_saved_;        // the solid nodes' inputs during an AA kernel
   CollisionParams<T> params_;
   LineVector<T> a_, b_;
-  std::vector<Link> fixed_links_, links_;
+  std::vector<Link> fixed_links_;
+  std::vector<LinkGroup> particle_links_;
+  // Flat index of each particle group's first link (after the fixed links), and the total.
+  std::vector<index_t> particle_offset_;
+  bool fuse_particle_writes_ = true;  // no anti-bounce-back link (writes_in_gather)
   // velocity_interpolated links: the nodes whose post-collision moments they read (rho, u),
   // computed once per step for all links, and a per-node row index (-1: none) to build it.
   std::vector<index_t> moment_nodes_;
   std::vector<std::array<T, 4>> node_moments_;
   std::vector<std::int32_t> moment_row_;
-  index_t first_particle_link_ = 0;
   std::vector<T> link_values_;       // incoming value of each link, this step
   std::vector<index_t> link_slots_;  // where it goes in a_
   // AA path: the stationary halfway bounce-back links (no-slip faces, solid flags) in compact
@@ -143,7 +162,6 @@ class LatticeSolver final : public LbmSolver {
   std::vector<T> plain_values_;
   std::array<index_t, 7 * kQ> plain_counts_{};  // links per key
   std::array<Vec3, 7> plain_momentum_{};        // per face (0..5) and the solid surface (6)
-  int particle_groups_ = 0;
   index_t bad_cell_ = -1;
 };
 

@@ -50,7 +50,16 @@ class LbmSolver {
   // Along each particle link the population the fluid node sends into the wall, f_d(x + e_d),
   // is replaced after the step by the equilibrium at density 1 and the wall velocity: the
   // node behind a moving wall follows the body's rigid motion instead of collecting fluid.
+  // set_link_groups copies the groups (all links are checked first: a bad one throws
+  // InputError and leaves the old links).
   virtual void set_link_groups(const std::vector<LinkGroup>& groups) = 0;
+  // The same without a copy, for a coupling that updates its links every step: it edits the
+  // solver's own groups in place, then commits them (checked; a bad link throws InputError and
+  // clears the particle links). Between the two calls the solver must not step.
+  virtual std::vector<LinkGroup>& particle_link_groups() = 0;
+  virtual void commit_link_groups() = 0;
+  // The particle links as last committed (with the fields the solver fills in).
+  virtual const std::vector<LinkGroup>& link_groups() const = 0;
   // link_torque(g) is the angular momentum given to group g about its links' arm origin (the
   // body centre), link_torque_si(g) in N m.
   const std::vector<Vec3>& link_momentum() const { return group_momentum_; }

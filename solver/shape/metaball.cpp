@@ -53,7 +53,9 @@ Metaball::Metaball(const std::vector<Vec3>& centres, const std::vector<double>& 
                        "finite coordinates");
   }
   count_ = centres.size();
-  const std::size_t padded = (count_ + kMetaballLanes - 1) / kMetaballLanes * kMetaballLanes;
+  const std::size_t padded = count_ <= kMetaballSmall
+                                 ? kMetaballSmall
+                                 : (count_ + kMetaballLanes - 1) / kMetaballLanes * kMetaballLanes;
   x_.assign(padded, kPaddingCoordinate);
   y_.assign(padded, kPaddingCoordinate);
   z_.assign(padded, kPaddingCoordinate);
@@ -98,34 +100,34 @@ void Metaball::compute_bounds() {
   }
 }
 
-double Metaball::value(const Vec3& p) const {
+namespace {
+
+// Eq. 3 over n padded points in blocks of L lanes (one accumulator per lane).
+template <std::size_t L>
+double sum_value(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                 const double* __restrict k, std::size_t n, const Vec3& p) {
   const double px = p.x(), py = p.y(), pz = p.z();
-  const double* __restrict x = x_.data();
-  const double* __restrict y = y_.data();
-  const double* __restrict z = z_.data();
-  const double* __restrict k = k_.data();
-  double acc[kMetaballLanes] = {};
-  for (std::size_t b = 0; b < k_.size(); b += kMetaballLanes) {
-    for (std::size_t l = 0; l < kMetaballLanes; ++l) {
+  double acc[L] = {};
+  for (std::size_t b = 0; b < n; b += L) {
+    for (std::size_t l = 0; l < L; ++l) {
       const double dx = px - x[b + l], dy = py - y[b + l], dz = pz - z[b + l];
       acc[l] += k[b + l] / (dx * dx + dy * dy + dz * dz);
     }
   }
   double f = 0.0;
-  for (std::size_t l = 0; l < kMetaballLanes; ++l) f += acc[l];
+  for (std::size_t l = 0; l < L; ++l) f += acc[l];
   return f;
 }
 
-ValueGradient Metaball::value_gradient(const Vec3& p) const {
+// Eqs. 3 and 17 together, the same way.
+template <std::size_t L>
+ValueGradient sum_value_gradient(const double* __restrict x, const double* __restrict y,
+                                 const double* __restrict z, const double* __restrict k,
+                                 std::size_t n, const Vec3& p) {
   const double px = p.x(), py = p.y(), pz = p.z();
-  const double* __restrict x = x_.data();
-  const double* __restrict y = y_.data();
-  const double* __restrict z = z_.data();
-  const double* __restrict k = k_.data();
-  double af[kMetaballLanes] = {}, ax[kMetaballLanes] = {}, ay[kMetaballLanes] = {},
-         az[kMetaballLanes] = {};
-  for (std::size_t b = 0; b < k_.size(); b += kMetaballLanes) {
-    for (std::size_t l = 0; l < kMetaballLanes; ++l) {
+  double af[L] = {}, ax[L] = {}, ay[L] = {}, az[L] = {};
+  for (std::size_t b = 0; b < n; b += L) {
+    for (std::size_t l = 0; l < L; ++l) {
       const double dx = px - x[b + l], dy = py - y[b + l], dz = pz - z[b + l];
       const double inv_r2 = 1.0 / (dx * dx + dy * dy + dz * dz);
       const double term = k[b + l] * inv_r2;      // Eq. 3 term
@@ -137,11 +139,29 @@ ValueGradient Metaball::value_gradient(const Vec3& p) const {
     }
   }
   ValueGradient out;
-  for (std::size_t l = 0; l < kMetaballLanes; ++l) {
+  for (std::size_t l = 0; l < L; ++l) {
     out.value += af[l];
     out.gradient += Vec3(ax[l], ay[l], az[l]);
   }
   return out;
+}
+
+}  // namespace
+
+// Shapes of up to kMetaballSmall points (the sphere, A-C) are padded to that many only, the
+// rest to blocks of kMetaballLanes: a two-point shape then costs half a block, not a whole one.
+double Metaball::value(const Vec3& p) const {
+  const std::size_t n = k_.size();
+  if (n == kMetaballSmall)
+    return sum_value<kMetaballSmall>(x_.data(), y_.data(), z_.data(), k_.data(), n, p);
+  return sum_value<kMetaballLanes>(x_.data(), y_.data(), z_.data(), k_.data(), n, p);
+}
+
+ValueGradient Metaball::value_gradient(const Vec3& p) const {
+  const std::size_t n = k_.size();
+  if (n == kMetaballSmall)
+    return sum_value_gradient<kMetaballSmall>(x_.data(), y_.data(), z_.data(), k_.data(), n, p);
+  return sum_value_gradient<kMetaballLanes>(x_.data(), y_.data(), z_.data(), k_.data(), n, p);
 }
 
 Vec3 Metaball::gradient(const Vec3& p) const {

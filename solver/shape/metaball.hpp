@@ -3,7 +3,8 @@
 //   f(x) = Σ_i k_i / |x − x_i|²                       (Eq. 3)
 //   ∇f(x) = Σ_i −2 k_i (x − x_i) / |x − x_i|⁴          (Eq. 17)
 // surface f = 1, inside f > 1, outside f < 1. Control points are stored structure-of-arrays and
-// padded to a multiple of kMetaballLanes with zero-weight points placed far away, so that the
+// padded to a multiple of kMetaballLanes (or to kMetaballSmall for a shape of at most that many
+// points) with zero-weight points placed far away, so that the
 // hot loops have a fixed trip count per block and gcc vectorises them without -ffast-math
 // (one accumulator per lane, summed at the end). The *_reference functions are the plain
 // scalar loops the tests compare against.
@@ -20,6 +21,7 @@
 namespace rwmi {
 
 inline constexpr std::size_t kMetaballLanes = 8;
+inline constexpr std::size_t kMetaballSmall = 4;  // a shape of at most this many points: one block
 
 struct Aabb {
   Vec3 lo = Vec3::Zero();

@@ -119,8 +119,10 @@ TEST(FluidParticle, IncrementalMappingEqualsMappingAfresh) {
       const auto &x = cp.links()[0].links[l], &y = fresh.links()[0].links[l];
       ASSERT_EQ(x.node, y.node);
       ASSERT_EQ(x.dir, y.dir);
-      // q: Newton from the last update's q vs from the end values, both to |f - 1| < 1e-7.
-      ASSERT_NEAR(x.q, y.q, 1e-5);
+      // q: Newton from the last update's q (accepted after a step below 1e-2 on links within
+      // 75 degrees of the normal: error ~1.5 s^2 / (a cos^2) <= 6e-4 at a = 4 nodes) vs from the
+      // end values (to |f - 1| < 1e-7).
+      ASSERT_NEAR(x.q, y.q, 6e-4);
       ASSERT_EQ(x.second_node, y.second_node);
     }
     ASSERT_EQ(cp.mismatches(kin), 0u) << "step " << step;
