@@ -285,25 +285,11 @@ void LatticeSolver<T>::compute_node_moments() {
   });
 }
 
-// After the scatter: f_d at the solid node x + e_d of each particle link (the population the
+// The wall-side reset of particle link k: f_d at the solid node x + e_d (the population the
 // fluid node streamed into the body) becomes the equilibrium at density 1 and the wall
-// velocity. Its slot: a[opp d][x] after an even kernel, a[d][x + e_d] otherwise.
-template <class T>
-template <typename LatticeSolver<T>::View v>
-void LatticeSolver<T>::reset_wall_side() {
-  const index_t count = particle_offset_.back() - particle_offset_[0];
-  detail::chunks(count, count < detail::kSerialLinks, [&](index_t k0, index_t k1) {
-    for_particle_links(k0, k1, [&](index_t g, index_t j0, index_t j1) {
-      for (index_t j = j0; j < j1; ++j) {
-        const BoundaryLink& k = particle_links_[g].links[j];
-        if (!writes_in_gather<v>(k)) a_[wall_side_slot<v>(k)] = wall_side_value(k);
-      }
-    });
-  });
-}
-
-// The slot of f_d at the solid node x + e_d of particle link k: a[opp d][x] after an even
-// kernel, a[d][x + e_d] otherwise.
+// velocity, so that the node behind a moving wall follows the body's rigid motion. Its slot:
+// a[opp d][x] after an even kernel, a[d][x + e_d] otherwise. Written with the scatter (no link
+// reads it: writes_in_gather), or in the gather itself.
 template <class T>
 template <typename LatticeSolver<T>::View v>
 index_t LatticeSolver<T>::wall_side_slot(const BoundaryLink& k) const {
@@ -368,6 +354,8 @@ void LatticeSolver<T>::apply_links(View view) {
   const index_t count = particle_offset_.back();
   link_values_.resize(count);
   link_slots_.resize(count);
+  reset_values_.resize(count);
+  reset_slots_.resize(count);
   // Per chunk: the momentum of every group, then the torque of every particle group.
   const int groups = detail::kFirstParticleGroup + 2 * static_cast<int>(particle_links_.size());
   std::mutex partial_lock;
@@ -400,12 +388,6 @@ void LatticeSolver<T>::apply_links(View view) {
   } else {  // all gathers (general, plain) before all scatters
     apply_plain_links(view == View::kAaEven);
   }
-  if (view == View::kAaEven)
-    reset_wall_side<View::kAaEven>();
-  else if (view == View::kAaOdd)
-    reset_wall_side<View::kAaOdd>();
-  else
-    reset_wall_side<View::kReference>();
   add_momentum(partials);
 }
 
@@ -485,11 +467,17 @@ void LatticeSolver<T>::gather_link(const L& k, index_t l, int group, std::vector
   // The incoming slot f_opp(d)(x): a[d][x + e_d] after an even step, else a[opp d][x].
   const index_t slot = v == View::kAaEven ? d * stride_ + k.partner : o * stride_ + k.node;
   bool written = false;
+  reset_slots_[l] = -1;
   if constexpr (particle) {
+    const index_t wall_side = wall_side_slot<v>(k);
+    const T reset = wall_side_value(k);
     if (writes_in_gather<v>(k)) {
       a_[slot] = in;
-      a_[wall_side_slot<v>(k)] = wall_side_value(k);
+      a_[wall_side] = reset;
       written = true;
+    } else {
+      reset_values_[l] = reset;
+      reset_slots_[l] = wall_side;
     }
   }
   link_values_[l] = in;
@@ -629,6 +617,8 @@ T LatticeSolver<T>::anti_bounce_back(const Link& k, T fd) const {
   return -fd - T(2) * w + T(2) * w * k.wall_density * (T(1) + T(4.5) * eu * eu - T(1.5) * u2);
 }
 
+// The incoming values, then the particle links' wall-side resets (slots disjoint from every
+// incoming slot, and read by no link).
 template <class T>
 void LatticeSolver<T>::scatter_links() {
   const index_t count = particle_offset_.back();
@@ -636,6 +626,8 @@ void LatticeSolver<T>::scatter_links() {
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t l0, index_t l1) {
     for (index_t l = l0; l < l1; ++l)
       if (link_slots_[l] >= 0) a[link_slots_[l]] = link_values_[l];
+    for (index_t l = l0; l < l1; ++l)
+      if (reset_slots_[l] >= 0) a[reset_slots_[l]] = reset_values_[l];
   });
 }
 

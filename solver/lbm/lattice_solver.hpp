@@ -89,8 +89,6 @@ class LatticeSolver final : public LbmSolver {
   template <View v>
   void compute_node_moments();
   template <View v>
-  void reset_wall_side();
-  template <View v>
   index_t wall_side_slot(const BoundaryLink& k) const;
   T wall_side_value(const BoundaryLink& k) const;
   template <View v, class L>
@@ -152,7 +150,10 @@ class LatticeSolver final : public LbmSolver {
   std::vector<std::array<T, 4>> node_moments_;
   std::vector<std::int32_t> moment_row_;
   std::vector<T> link_values_;       // incoming value of each link, this step
-  std::vector<index_t> link_slots_;  // where it goes in a_
+  std::vector<index_t> link_slots_;  // where it goes in a_ (-1: written in the gather)
+  // Particle links: the wall-side reset value and slot (-1: none, or written in the gather).
+  std::vector<T> reset_values_;
+  std::vector<index_t> reset_slots_;
   // AA path: the stationary halfway bounce-back links (no-slip faces, solid flags) in compact
   // form -- a pure copy between two slots: after an even kernel a[d][x + e_d] = a[opp d][x],
   // after an odd one a[opp d][x] = a[d][x + e_d] -- with their group and direction.
