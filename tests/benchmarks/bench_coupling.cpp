@@ -1,8 +1,15 @@
 // Solute-body interaction cost (issue 12, paper §4 case): 2e6 solute particles, 50 bodies of
-// shape A (R = 5 dx) in a 120 x 120 x 180 periodic field (dx = 1), constant flow. Rows: the walk
-// alone (no bodies) and the walk + the interaction (cases I-IV) with moving bodies (each body
-// translates by 0.05 dx and turns by 0.01 rad per step, back and forth). Counter: rate
-// [Mparticle-steps/s]; the issue's target is walk + interaction <= 1.5x the walk's time.
+// shape A (R = 5 dx) in a 120 x 120 x 180 periodic box (dx = 1). Rows: the walk alone (no
+// bodies) and the walk + the interaction (cases I-IV) with moving bodies (each body translates
+// by 0.05 dx and turns by 0.01 rad per step, back and forth), in two flows:
+//   coupling/walk_*_2e6_A50        a constant flow (the cheapest walk: the interaction's share
+//                                  is largest);
+//   coupling/walk_*_2e6_A50_field  a 120 x 120 x 180 lattice velocity field in float, as the
+//                                  LBM hands it to the walk in a coupled run, trilinear
+//                                  sampling, particles re-sorted by cell every 16 steps (the
+//                                  solver's default) -- the issue's configuration.
+// Counter: rate [Mparticle-steps/s]; the issue's target is walk + interaction <= 1.5x the
+// walk's time on the same field.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,6 +23,8 @@
 #include "solver/common/timer.hpp"
 #include "solver/coupling/solute_particle.hpp"
 #include "solver/rwm/random_walk.hpp"
+#include "solver/rwm/solute_domain.hpp"
+#include "solver/rwm/velocity_samplers.hpp"
 #include "solver/rwm/solute_sources.hpp"
 #include "solver/shape/shape_file.hpp"
 
@@ -76,18 +85,45 @@ double position_checksum(const SoluteParticles& p) {
   return static_cast<double>(h % 999983);
 }
 
+// A smooth periodic field on the box's nodes, |u| ~ 0.02 (lattice units, u dt << dx), float.
+struct Field {
+  NodeGrid grid;
+  std::vector<float> ux, uy, uz;
+  Field() : grid(node_grid_for(coupling_domain(), 1.0)) {
+    const std::size_t n = grid.node_count();
+    ux.resize(n), uy.resize(n), uz.resize(n);
+    const double kx = 2.0 * M_PI / kField.x(), kz = 2.0 * M_PI / kField.z();
+    for (int k = 0; k < grid.n[2]; ++k)
+      for (int j = 0; j < grid.n[1]; ++j)
+        for (int i = 0; i < grid.n[0]; ++i) {
+          const std::size_t m = grid.linear_index(i, j, k);
+          ux[m] = static_cast<float>(0.01 * std::sin(kx * j) * std::cos(kz * k));
+          uy[m] = static_cast<float>(0.01 * std::sin(kz * k) * std::cos(kx * i));
+          uz[m] = static_cast<float>(0.02 + 0.01 * std::sin(kx * i) * std::cos(kx * j));
+        }
+  }
+};
+
+VelocitySampler make_flow(bool lattice_field) {
+  if (!lattice_field) return ConstantFlow{Vec3(0.0, 0.0, 0.02)};
+  static const Field f;
+  return LatticeVelocityFieldF{f.grid, f.ux.data(), f.uy.data(), f.uz.data()};
+}
+
 const BodySet& bodies() {
   static const BodySet set;
   return set;
 }
 
-void coupled_walk(benchmark::State& state, bool with_bodies, int threads) {
+void coupled_walk(benchmark::State& state, bool with_bodies, bool lattice_field, int threads) {
   set_thread_count(threads);
   SoluteParticles p;
   const SoluteDomain domain = coupling_domain();
   add_uniform_box(p, domain.lo, domain.hi, kSolutes, 0, 2024);
-  const RandomWalkParams walk{0.01, 1.0, 7, 0};  // sigma = sqrt(2 D dt) = 0.14 dx
-  const ConstantFlow flow{Vec3(0.0, 0.0, 0.02)};
+  // sigma = sqrt(2 D dt) = 0.14 dx; on the field re-sorted every 16 steps as in a run.
+  const RandomWalkParams walk{0.01, 1.0, 7, lattice_field ? 16 : 0};
+  const VelocitySampler flow = make_flow(lattice_field);
+  if (lattice_field) sort_by_cell(p, node_grid_for(domain, 1.0));  // steady state: sorted
   coupling::SoluteBodyParams params;
   params.diffusion = walk.diffusion;
   params.dt = walk.dt;
@@ -127,17 +163,21 @@ void coupled_walk(benchmark::State& state, bool with_bodies, int threads) {
 }
 
 const bool registered = [] {
-  for (const bool with_bodies : {false, true})
-    for (int threads : {1, 2}) {
-      const std::string name = std::string("coupling/") +
-                               (with_bodies ? "walk_and_bodies" : "walk_alone") +
-                               "_2e6_A50/threads:" + std::to_string(threads);
-      benchmark::RegisterBenchmark(
-          name.c_str(), [=](benchmark::State& s) { coupled_walk(s, with_bodies, threads); })
-          ->Iterations(16)
-          ->UseRealTime()
-          ->Unit(benchmark::kMillisecond);
-    }
+  for (const bool lattice_field : {false, true})
+    for (const bool with_bodies : {false, true})
+      for (int threads : {1, 2}) {
+        const std::string name = std::string("coupling/") +
+                                 (with_bodies ? "walk_and_bodies" : "walk_alone") + "_2e6_A50" +
+                                 (lattice_field ? "_field" : "") +
+                                 "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [=](benchmark::State& s) {
+                                       coupled_walk(s, with_bodies, lattice_field, threads);
+                                     })
+            ->Iterations(16)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+      }
   return true;
 }();
 
