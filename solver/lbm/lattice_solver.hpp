@@ -20,8 +20,9 @@
 // velocity_field).
 //
 // The members are defined by responsibility in lattice_state_impl.hpp (storage, access, moments,
-// step), lattice_links_impl.hpp (boundary links) and lattice_kernels_impl.hpp (the collision
-// and streaming kernels); lattice_solver_{float,double}.cpp instantiate one precision each.
+// step), lattice_links_impl.hpp (building boundary links), lattice_link_rules_impl.hpp
+// (applying them) and lattice_kernels_impl.hpp (the collision and streaming kernels);
+// lattice_solver_{float,double}.cpp instantiate one precision each.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -75,7 +76,7 @@ class LatticeSolver final : public LbmSolver {
   void initialise_populations();
   [[noreturn]] void raise_guard(index_t cell);
 
-  // Links (lattice_links_impl.hpp).
+  // Links (lattice_links_impl.hpp: building; lattice_link_rules_impl.hpp: applying).
   void rebuild_links();
   void find_solid_runs();
   int crossed_face(index_t n, int dir) const;  // face crossed by n + e_dir (priority), or -1

@@ -24,8 +24,8 @@
 #include "solver/coupling/solute_particle.hpp"
 #include "solver/rwm/random_walk.hpp"
 #include "solver/rwm/solute_domain.hpp"
-#include "solver/rwm/velocity_samplers.hpp"
 #include "solver/rwm/solute_sources.hpp"
+#include "solver/rwm/velocity_samplers.hpp"
 #include "solver/shape/shape_file.hpp"
 
 namespace {
@@ -166,14 +166,12 @@ const bool registered = [] {
   for (const bool lattice_field : {false, true})
     for (const bool with_bodies : {false, true})
       for (int threads : {1, 2}) {
-        const std::string name = std::string("coupling/") +
-                                 (with_bodies ? "walk_and_bodies" : "walk_alone") + "_2e6_A50" +
-                                 (lattice_field ? "_field" : "") +
-                                 "/threads:" + std::to_string(threads);
-        benchmark::RegisterBenchmark(name.c_str(),
-                                     [=](benchmark::State& s) {
-                                       coupled_walk(s, with_bodies, lattice_field, threads);
-                                     })
+        const std::string name =
+            std::string("coupling/") + (with_bodies ? "walk_and_bodies" : "walk_alone") +
+            "_2e6_A50" + (lattice_field ? "_field" : "") + "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(
+            name.c_str(),
+            [=](benchmark::State& s) { coupled_walk(s, with_bodies, lattice_field, threads); })
             ->Iterations(16)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);

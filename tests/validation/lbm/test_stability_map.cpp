@@ -81,8 +81,12 @@ TEST(StabilityMap, LargestStableVelocityPerOperator) {
       std::printf("%s tau=%.4f: stable up to U = %.4g\n", to_string(op).c_str(), tau, lo);
       // Physics check: more viscosity never makes an operator less stable (to bisection
       // resolution), and every operator is stable at small U once tau >= 0.51.
-      if (tau >= 0.51) EXPECT_GT(lo, 1e-3) << to_string(op) << " tau " << tau;
-      if (tau <= 1.0) EXPECT_GE(lo, 0.85 * previous) << to_string(op) << " tau " << tau;
+      if (tau >= 0.51) {
+        EXPECT_GT(lo, 1e-3) << to_string(op) << " tau " << tau;
+      }
+      if (tau <= 1.0) {
+        EXPECT_GE(lo, 0.85 * previous) << to_string(op) << " tau " << tau;
+      }
       previous = lo;
     }
   }
