@@ -181,7 +181,7 @@ template <class T>
 void LatticeSolver<T>::complete_particle_link(BoundaryLink& b) const {
   b.moment_node = b.moment_back = -1;
   if (b.partner >= 0 && b.minus >= 0) {  // given by the caller, inside the domain
-    b.back = (!b.second_node || solid_[b.minus]) ? -1 : b.minus;
+    b.back = (!b.second_node || (has_solid_ && solid_[b.minus])) ? -1 : b.minus;
     return;
   }
   using detail::wrap;
