@@ -255,11 +255,13 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
     step_body[d] = pose.direction_to_body(dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]));
   }
   for (const index_t s : solid_of_[b]) {
-    const Vec3 xs = nearest_image(node_position(s), centre);
+    const index_t row = s / nx;  // the coordinates once, for the position and the offsets
+    const int c[3] = {static_cast<int>(s - row * nx), static_cast<int>(row % ny),
+                      static_cast<int>(row / ny)};
+    const Vec3 xs =
+        nearest_image(params_.origin + dx_ * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5), centre);
     if ((xs - centre).norm() < deep) continue;
     const Vec3 xs_body = pose.to_body(xs);
-    const int c[3] = {static_cast<int>(s % nx), static_cast<int>((s / nx) % ny),
-                      static_cast<int>(s / (nx * ny))};
     bool interior = true;  // then x_s - e_d and x_s - 2 e_d are plain offsets
     for (int a = 0; a < 3; ++a) interior = interior && c[a] >= 2 && c[a] < cells_[a] - 2;
     double fs = -1.0;  // f at x_s, evaluated for the first new link
