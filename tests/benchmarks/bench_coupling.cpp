@@ -8,8 +8,9 @@
 //                                  LBM hands it to the walk in a coupled run, trilinear
 //                                  sampling, particles re-sorted by cell every 16 steps (the
 //                                  solver's default) -- the configuration.
-// Counter: rate [Mparticle-steps/s]; the target is walk + interaction <= 1.5x the
-// walk's time on the same field.
+// Counters: rate [Mparticle-steps/s] (of the walk + interaction in the walk_and_bodies rows),
+// and ratio_to_walk_alone: its time over that of a walk-alone step of a second particle set
+// timed in the same loop (interleaved). The target is a ratio <= 1.5 on the field.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -135,20 +136,36 @@ void coupled_walk(benchmark::State& state, bool with_bodies, bool lattice_field,
     interaction.remove_inside(p, bodies().a, ledger);
     p.track_previous(true);
   }
+  // With bodies, each iteration also times a step of the walk alone on a second particle set
+  // (interleaved, so that the ratio holds while the machine's load drifts).
+  SoluteParticles alone;
+  SoluteLedger alone_ledger;
+  if (with_bodies) {
+    add_uniform_box(alone, domain.lo, domain.hi, kSolutes, 0, 2024);
+    if (lattice_field) sort_by_cell(alone, node_grid_for(domain, 1.0));
+    alone_ledger.record_injected(alone.size());
+  }
   std::uint64_t step = 1;
   coupling::SoluteBodyStats stats;
-  Stopwatch clock;
+  double seconds = 0.0, alone_seconds = 0.0;
   for (auto _ : state) {
+    Stopwatch clock;
+    if (with_bodies) {
+      random_walk_step(alone, flow, domain, walk, step, alone_ledger);
+      alone_seconds += clock.seconds();
+      clock.restart();
+    }
     random_walk_step(p, flow, domain, walk, step, ledger);
     if (with_bodies) {
       const bool forward = step % 2 == 1;
       stats.add(interaction.apply(p, forward ? bodies().a : bodies().b,
                                   forward ? bodies().b : bodies().a, step, ledger));
     }
+    seconds += clock.seconds();
     ++step;
     benchmark::ClobberMemory();
   }
-  const double seconds = clock.seconds();
+  if (with_bodies) state.counters["ratio_to_walk_alone [1]"] = seconds / alone_seconds;
   if (!ledger.balanced()) state.SkipWithError("solute ledger not balanced");
   const double rate = static_cast<double>(p.size()) * state.iterations() / seconds;
   state.counters["rate [Mparticle-steps/s]"] = rate * 1e-6;
