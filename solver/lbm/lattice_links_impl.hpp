@@ -309,10 +309,13 @@ T LatticeSolver<T>::wall_side_value(const BoundaryLink& k) const {
 // the opposite link (x, opp d), which exists only when x - e_d is inside a body, and the
 // anti-bounce-back rule, which reads every population of its node (no such link in the
 // lattice: fuse_particle_writes_).
+// The reference path never does: it stays the plain two-phase form the fast path is tested
+// against.
 template <class T>
 template <typename LatticeSolver<T>::View v, class L>
 bool LatticeSolver<T>::writes_in_gather(const L& k) const {
-  if constexpr (std::is_same_v<L, BoundaryLink>) return fuse_particle_writes_ && k.back >= 0;
+  if constexpr (std::is_same_v<L, BoundaryLink> && v != View::kReference)
+    return fuse_particle_writes_ && k.back >= 0;
   return false;
 }
 

@@ -88,35 +88,43 @@ TEST(MovingWalls, HalfwayBounceBackIgnoresQ) {
   EXPECT_LT(couette_error(LinkRule::kBounceBack, 0.5, 0.5, Collision::kTrt), 1e-9);
 }
 
+// The fast path writes a link's values during the gather where x - e_d is fluid and through the
+// two-phase buffers otherwise (writes_in_gather); the reference path always uses the buffers.
+// With every third link stripped of its second node, both forms act in one step.
 TEST(MovingWalls, FastEqualsReferenceForEveryRule) {
   for (LinkRule rule :
-       {LinkRule::kVelocityInterpolated, LinkRule::kInterpolated, LinkRule::kBounceBack}) {
-    std::unique_ptr<LbmSolver> s[2];
-    for (int v = 0; v < 2; ++v) {
-      LbmConfig c = channel(Collision::kTrt, v == 0 ? Streaming::kFast : Streaming::kReference);
-      c.body_acceleration = Vec3(1e-5, 2e-6, 0);
-      s[v] = LbmSolver::create(c);
-      auto g = walls(*s[v], rule, 0.35, 0.6, Vec3(0.01, -0.004, 0));
-      for (auto& l : g[0].links) l.arm = Vec3(0.5, 1.0, -2.0);
-      s[v]->set_link_groups(g);
+       {LinkRule::kVelocityInterpolated, LinkRule::kInterpolated, LinkRule::kBounceBack})
+    for (bool mixed : {false, true}) {
+      std::unique_ptr<LbmSolver> s[2];
+      for (int v = 0; v < 2; ++v) {
+        LbmConfig c = channel(Collision::kTrt, v == 0 ? Streaming::kFast : Streaming::kReference);
+        c.body_acceleration = Vec3(1e-5, 2e-6, 0);
+        s[v] = LbmSolver::create(c);
+        auto g = walls(*s[v], rule, 0.35, 0.6, Vec3(0.01, -0.004, 0));
+        for (auto& l : g[0].links) l.arm = Vec3(0.5, 1.0, -2.0);
+        if (mixed)
+          for (auto& group : g)
+            for (std::size_t k = 0; k < group.links.size(); k += 3)
+              group.links[k].second_node = false;
+        s[v]->set_link_groups(g);
+      }
+      for (int step = 0; step < 25; ++step) {
+        s[0]->step();
+        s[1]->step();
+      }
+      double worst = 0;
+      for (index_t n = 0; n < s[0]->node_count(); ++n)
+        for (int i = 0; i < kQ; ++i)
+          worst = std::max(worst, std::abs(s[0]->population(i, n) - s[1]->population(i, n)));
+      EXPECT_LT(worst, 1e-13) << static_cast<int>(rule);
+      for (int g = 0; g < 2; ++g) {
+        EXPECT_LT((s[0]->link_momentum()[g] - s[1]->link_momentum()[g]).norm(), 1e-13);
+        EXPECT_LT((s[0]->link_torque()[g] - s[1]->link_torque()[g]).norm(), 1e-13);
+      }
+      // The torque of a group is the sum of arm x dp: with one arm for all its links, arm x F.
+      const Vec3 arm_cross_force = Vec3(0.5, 1.0, -2.0).cross(s[0]->link_momentum()[0]);
+      EXPECT_LT((s[0]->link_torque()[0] - arm_cross_force).norm(), 1e-15);
     }
-    for (int step = 0; step < 25; ++step) {
-      s[0]->step();
-      s[1]->step();
-    }
-    double worst = 0;
-    for (index_t n = 0; n < s[0]->node_count(); ++n)
-      for (int i = 0; i < kQ; ++i)
-        worst = std::max(worst, std::abs(s[0]->population(i, n) - s[1]->population(i, n)));
-    EXPECT_LT(worst, 1e-13) << static_cast<int>(rule);
-    for (int g = 0; g < 2; ++g) {
-      EXPECT_LT((s[0]->link_momentum()[g] - s[1]->link_momentum()[g]).norm(), 1e-13);
-      EXPECT_LT((s[0]->link_torque()[g] - s[1]->link_torque()[g]).norm(), 1e-13);
-    }
-    // The torque of a group is the sum of arm x dp: with one arm for all its links, arm x F.
-    const Vec3 arm_cross_force = Vec3(0.5, 1.0, -2.0).cross(s[0]->link_momentum()[0]);
-    EXPECT_LT((s[0]->link_torque()[0] - arm_cross_force).norm(), 1e-15);
-  }
 }
 
 TEST(MovingWalls, WallAtRestInFluidAtRestFeelsNoForce) {
@@ -127,6 +135,21 @@ TEST(MovingWalls, WallAtRestInFluidAtRestFeelsNoForce) {
     EXPECT_EQ(s->link_momentum()[0].norm(), 0.0);
     EXPECT_EQ(s->link_momentum()[1].norm(), 0.0);
   }
+}
+
+// The in-place form (the coupling's): links edited in the solver's own groups, then committed.
+TEST(MovingWalls, CommittedLinksActAndABadOneClearsThem) {
+  auto s = LbmSolver::create(channel(Collision::kTrt, Streaming::kFast));
+  s->particle_link_groups() = walls(*s, LinkRule::kInterpolated, 0.3, 0.6, Vec3(0.01, 0, 0));
+  s->commit_link_groups();
+  ASSERT_EQ(s->link_groups().size(), 2u);
+  s->run(2);
+  EXPECT_LT(s->link_momentum()[1].x(), 0.0);  // the moving top wall drags the fluid
+  s->particle_link_groups()[0].links[5].dir = 19;
+  EXPECT_THROW(s->commit_link_groups(), InputError);
+  EXPECT_TRUE(s->link_groups().empty());
+  s->run(1);
+  EXPECT_TRUE(s->link_momentum().empty());
 }
 
 TEST(MovingWalls, BadLinkIsRefusedAndTheOldLinksStay) {
