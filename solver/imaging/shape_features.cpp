@@ -105,28 +105,8 @@ Silhouette projected_silhouette(const Metaball& shape, const Vec3& direction, in
   return {0.5 * area2, perimeter};
 }
 
-ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOptions& options) {
-  ShapeFeatures out;
-  const MassProperties mp = compute_mass_properties(shape);
-  out.volume = mp.volume;
-  SurfaceMeshOptions mesh_options;
-  mesh_options.cells_per_axis = options.mesh_cells;
-  const auto mesh = metaball_surface_mesh(shape, mesh_options);
-  out.surface_area = mesh_area(mesh);
-  // Extents along the principal axes from the (projected) mesh vertices.
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  vtkPoints* pts = mesh->GetPoints();
-  for (vtkIdType p = 0; p < pts->GetNumberOfPoints(); ++p) {
-    double x[3];
-    pts->GetPoint(p, x);
-    const Vec3 y = mp.principal_axes.transpose() * Vec3(x[0], x[1], x[2]);
-    lo = lo.cwiseMin(y);
-    hi = hi.cwiseMax(y);
-  }
-  Vec3 lengths = hi - lo;
-  std::sort(lengths.data(), lengths.data() + 3);
-  out.axis_lengths = lengths;
-  // A_m: coarse hemisphere scan, then pattern search in (θ, φ) around the best directions.
+// A_m: coarse hemisphere scan, then pattern search in (θ, φ) around the best directions.
+Vec3 max_projection_direction(const Metaball& shape, const ShapeFeatureOptions& options) {
   const int nd = options.coarse_directions;
   std::vector<double> coarse(static_cast<std::size_t>(nd));
   std::vector<Vec3> dirs(static_cast<std::size_t>(nd));
@@ -173,6 +153,31 @@ ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOp
     }
     if (area > best_area) best_area = area, best_dir = direction(a0, b0);
   }
+  return best_dir;
+}
+
+ShapeFeatures compute_shape_features(const Metaball& shape, const ShapeFeatureOptions& options) {
+  ShapeFeatures out;
+  const MassProperties mp = compute_mass_properties(shape);
+  out.volume = mp.volume;
+  SurfaceMeshOptions mesh_options;
+  mesh_options.cells_per_axis = options.mesh_cells;
+  const auto mesh = metaball_surface_mesh(shape, mesh_options);
+  out.surface_area = mesh_area(mesh);
+  // Extents along the principal axes from the (projected) mesh vertices.
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  vtkPoints* pts = mesh->GetPoints();
+  for (vtkIdType p = 0; p < pts->GetNumberOfPoints(); ++p) {
+    double x[3];
+    pts->GetPoint(p, x);
+    const Vec3 y = mp.principal_axes.transpose() * Vec3(x[0], x[1], x[2]);
+    lo = lo.cwiseMin(y);
+    hi = hi.cwiseMax(y);
+  }
+  Vec3 lengths = hi - lo;
+  std::sort(lengths.data(), lengths.data() + 3);
+  out.axis_lengths = lengths;
+  const Vec3 best_dir = max_projection_direction(shape, options);
   const Silhouette sil = projected_silhouette(shape, best_dir, options.fine_grid);
   out.max_projected_area = sil.area;
   out.projected_perimeter = sil.perimeter;

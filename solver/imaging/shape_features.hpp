@@ -47,6 +47,9 @@ struct ShapeFeatures {
 // sphere.
 Silhouette projected_silhouette(const Metaball& shape, const Vec3& direction, int grid);
 
+// The viewing direction of the maximum projected area A_m (upper hemisphere, unit length).
+Vec3 max_projection_direction(const Metaball& shape, const ShapeFeatureOptions& options = {});
+
 ShapeFeatures compute_shape_features(const Metaball& shape,
                                      const ShapeFeatureOptions& options = {});
 

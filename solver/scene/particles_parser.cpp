@@ -9,6 +9,7 @@
 #include "solver/dem/placement.hpp"
 #include "solver/dem/shape_bounds.hpp"
 #include "solver/dem/time_step.hpp"
+#include "solver/imaging/release_orientation.hpp"
 #include "solver/scene/json_reader.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/shape/mass_properties.hpp"
@@ -105,13 +106,31 @@ int material_of(JsonObject& o, const BodiesConfig& p) {
   return lookup(p.material_names, o.string("material"), o.key_path("material"), "materials");
 }
 
-// A unit quaternion [w, x, y, z] of the shape file's frame, as the principal frame's orientation.
-Eigen::Quaterniond read_orientation(JsonObject& o, const dem::ContactShape& shape) {
+// "max_projection_down": the paper's §3.2 release, the plane of the maximum projected area
+// perpendicular to gravity (solver/imaging/release_orientation.hpp), as the file frame's pose.
+Eigen::Quaterniond broadside_file_orientation(const BodyShapeConfig& s, const Vec3& gravity,
+                                              const std::string& key) {
+  if (!(gravity.norm() > 0))
+    throw InputError(key, "\"max_projection_down\"", "a non-zero particles.gravity");
+  // x_principal = R x_shape + t: the principal axes in the shape-file frame are R's rows.
+  const Mat3 axes = s.contact.shape_to_principal.toRotationMatrix().transpose();
+  return max_projection_release(s.shape, gravity, axes).shape_to_world;
+}
+
+// A unit quaternion [w, x, y, z] of the shape file's frame, or "max_projection_down", as the
+// principal frame's orientation.
+Eigen::Quaterniond read_orientation(JsonObject& o, const BodyShapeConfig& s, const Vec3& gravity) {
+  const dem::ContactShape& shape = s.contact;
   if (!o.has("orientation")) return shape.shape_to_principal.conjugate();
   const json& q = o.raw("orientation");
   const std::string key = o.key_path("orientation");
+  if (q.is_string() && q.get<std::string>() == "max_projection_down")
+    return (broadside_file_orientation(s, gravity, key) * shape.shape_to_principal.conjugate())
+        .normalized();
   if (!q.is_array() || q.size() != 4)
-    throw InputError(key, show(q), "a quaternion [w, x, y, z] (normalised on reading)");
+    throw InputError(key, show(q),
+                     "a quaternion [w, x, y, z] (normalised on reading) or "
+                     "\"max_projection_down\" (maximum projected area perpendicular to gravity)");
   Eigen::Quaterniond r(
       number_at(q[0], key + "[0]", Range::any("")), number_at(q[1], key + "[1]", Range::any("")),
       number_at(q[2], key + "[2]", Range::any("")), number_at(q[3], key + "[3]", Range::any("")));
@@ -148,7 +167,7 @@ BodyConfig read_body(const json& value, const std::string& path, const BodiesCon
   const dem::ContactShape& shape = p.shapes[b.shape].contact;
   b.position = o.vec3("position", Range::any("m"));
   check_inside(d, b.position, shape.bounding_radius, o.key_path("position"));
-  b.orientation = read_orientation(o, shape);
+  b.orientation = read_orientation(o, p.shapes[b.shape], p.forces.gravity);
   b.velocity = o.vec3_or("velocity", Vec3::Zero(), Range::any("m/s"));
   b.angular_velocity = o.vec3_or("angular_velocity", Vec3::Zero(), Range::any("rad/s"));
   b.fixed = o.boolean_or("fixed", false);

@@ -9,6 +9,7 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/scene/body_output.hpp"
 #include "solver/scene/body_series.hpp"
+#include "solver/scene/boundary_observer.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_output.hpp"
@@ -129,7 +130,11 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
 
   Simulation sim(scene);
-  RunOutputs outputs(sim, plan, dir, observers);
+  // The solver's own measurements observe the run like vis/'s snapshots, after them.
+  const std::unique_ptr<Observer> boundary = make_boundary_observer(scene, dir);
+  std::vector<Observer*> all_observers = observers;
+  if (boundary) all_observers.push_back(boundary.get());
+  RunOutputs outputs(sim, plan, dir, all_observers);
   io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
   outputs.at_step();
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,

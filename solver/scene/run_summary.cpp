@@ -147,6 +147,7 @@ std::string RunSummary::text() const {
   if (bodies) out += body_text(*bodies, stages.seconds("dem"));
   if (solute_bodies) out += solute_body_text(*solute_bodies);
   if (fluid_bodies) out += fluid_body_text(*fluid_bodies);
+  out += observer_text;
   if (frames > 0) {
     std::snprintf(line, sizeof line, "snapshots: %lld frame(s)%s%s\n", frames,
                   movie.empty() ? "" : ", movie ", movie.c_str());
@@ -171,6 +172,7 @@ nlohmann::json RunSummary::to_json() const {
   if (bodies) out["bodies"] = body_json(*bodies, stages.seconds("dem"));
   if (solute_bodies) out["solute_bodies"] = solute_body_json(*solute_bodies);
   if (fluid_bodies) out["fluid_bodies"] = fluid_body_json(*fluid_bodies);
+  for (const auto& [key, value] : observer_json.items()) out[key] = value;
   return out;
 }
 

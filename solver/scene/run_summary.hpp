@@ -54,6 +54,10 @@ struct RunSummary {
   // Solute-body interaction counts (scenes with solute and bodies; paper Fig. 2 cases).
   std::optional<coupling::SoluteBodyStats> solute_bodies;
   std::optional<FluidBodyTotals> fluid_bodies;
+  // Sections that observers add in finish() (e.g. "boundary_height"): lines for text() and
+  // one summary.json key each.
+  std::string observer_text;
+  nlohmann::json observer_json = nlohmann::json::object();
 
   double solute_steps_per_s() const;  // per second of the solute stage
   double steps_per_s() const { return wall_s > 0 ? steps / wall_s : 0; }

@@ -129,6 +129,13 @@ struct BodiesConfig {
   coupling::BounceBack bounce_back = coupling::BounceBack::kLinear;
 };
 
+// output.boundary_height: the paper's §3.2 boundary-height measurement (boundary_observer.hpp).
+struct BoundaryHeightConfig {
+  bool enabled = false;
+  int camera_axis = 1;  // the side view looks along this horizontal axis (x or y)
+  double level = 0.5;   // crossing level as a fraction of the layer's initial concentration
+};
+
 struct OutputConfig {
   std::filesystem::path dir = "out";
   long long every_steps = 0;  // > 0: every N steps
@@ -148,6 +155,7 @@ struct OutputConfig {
   // output.render: in-situ snapshots (off unless the section is present).
   bool render = false;
   RenderSettings render_settings;
+  BoundaryHeightConfig boundary_height;
 };
 
 struct NumericsConfig {

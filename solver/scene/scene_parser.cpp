@@ -176,9 +176,40 @@ void read_fields(const json& fields, const Scene& scene, OutputConfig& out) {
                      "fluid.model = \"lbm\" and a particles section");
 }
 
+// output.boundary_height: `true`, or {enabled, camera_axis ("x" | "y"), level (0, 1)}. Needs a
+// solute; z is the vertical (gravity, when there are bodies, along -z).
+BoundaryHeightConfig read_boundary_height(const json& value, const Scene& scene) {
+  const std::string path = "output.boundary_height";
+  BoundaryHeightConfig b;
+  if (value.is_boolean()) {
+    b.enabled = value.get<bool>();
+  } else {
+    JsonObject o(value, path, {"enabled", "camera_axis", "level"});
+    b.enabled = o.boolean_or("enabled", true);
+    b.camera_axis = o.choice_or("camera_axis", "y", {"x", "y"}) == "x" ? 0 : 1;
+    Range level = Range::between(0, 1, "");
+    level.min_inclusive = false;
+    level.max_inclusive = false;
+    b.level = o.number_or("level", 0.5, level);
+  }
+  if (!b.enabled) return b;
+  if (!scene.solute.enabled)
+    throw InputError(path, show(value),
+                     "no such key without a solute section (it measures "
+                     "the top of the solute layer)");
+  const Vec3 g = scene.bodies.forces.gravity;
+  if (scene.bodies.enabled && !(g.z() < 0 && std::abs(g.x()) + std::abs(g.y()) <= 1e-12 * -g.z()))
+    throw InputError(path, show(value),
+                     "a scene whose particles.gravity points along -z (z is the vertical of the "
+                     "boundary height); gravity is " +
+                         show_vec(g));
+  return b;
+}
+
 OutputConfig read_output(const json& value, const Scene& scene) {
   JsonObject o(value, "output",
-               {"dir", "every_steps", "every_time", "fields", "particles", "bodies", "render"});
+               {"dir", "every_steps", "every_time", "fields", "particles", "bodies", "render",
+                "boundary_height"});
   OutputConfig out;
   out.dir = o.string_or("dir", "out");
   if (out.dir.empty()) throw InputError("output.dir", "\"\"", "a folder name");
@@ -230,6 +261,8 @@ OutputConfig read_output(const json& value, const Scene& scene) {
       out.render = out.render_settings.enabled;
     }
   }
+  if (o.has("boundary_height"))
+    out.boundary_height = read_boundary_height(value.at("boundary_height"), scene);
   return out;
 }
 

@@ -9,7 +9,9 @@ rwmi_add_test(imaging_test_shape_features SOURCES test_shape_features.cpp
   DEPS rwmi::imaging LABELS quick)
 rwmi_add_test(imaging_test_metaball_imaging SOURCES test_metaball_imaging.cpp
   DEPS rwmi::imaging LABELS quick)
-foreach(t imaging_test_shape_features imaging_test_metaball_imaging)
+rwmi_add_test(imaging_test_release_orientation SOURCES test_release_orientation.cpp
+  DEPS rwmi::imaging LABELS unit)
+foreach(t imaging_test_shape_features imaging_test_metaball_imaging imaging_test_release_orientation)
   target_compile_definitions(${t} PRIVATE RWMI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endforeach()
 # Search tool for particle C's parameters (docs/shapes.md); not a test, not built by default.
