@@ -16,7 +16,7 @@ target_link_options(rwmi_osmesa INTERFACE
   "LINKER:--export-dynamic-symbol=glXGetClientString")
 
 set(RWMI_VIS_SOURCES offscreen.cpp snapshot.cpp snapshot_pipeline.cpp snapshot_observer.cpp colormap.cpp
-  chart.cpp movie.cpp panel.cpp image_compare.cpp)
+  chart.cpp boundary_chart.cpp movie.cpp panel.cpp image_compare.cpp)
 
 # OSMesa comes first so that libOSMesa precedes libGL in the executables' search order.
 rwmi_add_module(vis SOURCES ${RWMI_VIS_SOURCES}

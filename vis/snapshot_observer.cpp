@@ -1,6 +1,7 @@
 #include "vis/snapshot_observer.hpp"
 
 #include "solver/scene/run_summary.hpp"
+#include "vis/boundary_chart.hpp"
 #include "vis/movie.hpp"
 
 namespace rwmi::vis {
@@ -57,6 +58,8 @@ std::vector<std::unique_ptr<scene::Observer>> make_scene_observers(
   std::vector<std::unique_ptr<scene::Observer>> observers;
   if (scene.output.render)
     observers.push_back(std::make_unique<SnapshotObserver>(scene.output.render_settings, dir));
+  if (scene.output.boundary_height.enabled)  // h(t) as a chart when the run ends
+    observers.push_back(std::make_unique<BoundaryChartObserver>(dir, "Solute-water boundary"));
   return observers;
 }
 

@@ -7,6 +7,8 @@ file(GLOB RWMI_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_c
 set(RWMI_DEFAULT_SCENE_FILE ${PROJECT_SOURCE_DIR}/pipelines/scenes/default.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RWMI_DEFAULT_SCENE_FILE})
 file(READ ${RWMI_DEFAULT_SCENE_FILE} RWMI_DEFAULT_SCENE_JSON)
+# Its relative paths (the particle shape file) resolve from its folder in the source tree.
+get_filename_component(RWMI_DEFAULT_SCENE_DIR ${RWMI_DEFAULT_SCENE_FILE} DIRECTORY)
 configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_executable(rwmi main.cpp scene_input.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp

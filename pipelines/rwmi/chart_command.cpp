@@ -3,6 +3,7 @@
 // versus error.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "pipelines/rwmi/commands.hpp"
+#include "vis/boundary_chart.hpp"
 #include "vis/chart.hpp"
 
 namespace rwmi {
@@ -17,6 +19,7 @@ namespace {
 
 struct ChartArguments {
   std::string csv, x, y, out, title, x_label, y_label, style = "line";
+  std::vector<std::string> overlays;  // more CSVs with the same --x/--y columns, as points
   bool log_x = false, log_y = false;
   int width = 800, height = 600;
 };
@@ -92,6 +95,14 @@ int chart(const ChartArguments& a) {
     }
   }
   if (spec.series[0].x.empty()) throw InputError("DATA", a.csv, "at least one data row");
+  for (const std::string& overlay : a.overlays) {  // e.g. an experiment's time,height
+    for (const auto& y : split(a.y, ',')) {
+      vis::Series s = vis::read_csv_series(overlay, a.x, y);
+      s.name = std::filesystem::path(overlay).stem().string() + ": " + y;
+      s.style = vis::SeriesStyle::kPoints;
+      spec.series.push_back(s);
+    }
+  }
   vis::render_line_chart(spec, a.out);
   std::printf("chart: %s (%zu series, %zu points each)\n", a.out.c_str(), spec.series.size(),
               spec.series[0].x.size());
@@ -111,6 +122,9 @@ void register_chart_command(CLI::App& app, CommandStatus& status) {
   sub->add_option("--xlabel", args->x_label, "x axis title (default: the column name)");
   sub->add_option("--ylabel", args->y_label, "y axis title");
   sub->add_option("--style", args->style, "line (default), points or linepoints");
+  sub->add_option("--overlay", args->overlays,
+                  "another CSV with the same --x/--y columns drawn as points (e.g. an experiment "
+                  "curve time,height over boundary_height.csv); repeatable");
   sub->add_flag("--logx", args->log_x, "logarithmic x axis");
   sub->add_flag("--logy", args->log_y, "logarithmic y axis");
   sub->add_option("--width", args->width, "pixels (default 800)");

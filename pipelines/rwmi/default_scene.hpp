@@ -4,5 +4,8 @@
 namespace rwmi {
 
 const char* default_scene_text();
+// The folder of pipelines/scenes/default.json in the source tree: its relative paths (the
+// particle shape file) are looked up there, then in the working directory.
+const char* default_scene_dir();
 
 }  // namespace rwmi

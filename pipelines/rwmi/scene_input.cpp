@@ -12,7 +12,8 @@ std::string scene_origin(const std::string& scene_path) {
 scene::Scene load_command_scene(const std::string& scene_path,
                                 const std::vector<std::string>& overrides) {
   if (scene_path.empty())
-    return scene::load_scene_text(default_scene_text(), "(default scene)", overrides);
+    return scene::load_scene_text(default_scene_text(), "(default scene)", overrides,
+                                  default_scene_dir());
   return scene::load_scene_file(scene_path, overrides);
 }
 

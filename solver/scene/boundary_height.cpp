@@ -1,5 +1,6 @@
 #include "solver/scene/boundary_height.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,11 +51,15 @@ double layer_value(const std::vector<double>& projected, int n_u, int n_z) {
     rows[k] /= n_u;
     largest = std::max(largest, rows[k]);
   }
-  double sum = 0.0;
-  int count = 0;
+  std::vector<double> inside;
   for (double r : rows)
-    if (r >= 0.5 * largest && r > 0) sum += r, ++count;
-  return count > 0 ? sum / count : 0.0;
+    if (r >= 0.5 * largest && r > 0) inside.push_back(r);
+  if (inside.empty()) return 0.0;
+  // The median: the interface row (partly filled, or spread by cloud-in-cell binning) does not
+  // pull it down.
+  const auto mid = inside.begin() + static_cast<std::ptrdiff_t>(inside.size() / 2);
+  std::nth_element(inside.begin(), mid, inside.end());
+  return *mid;
 }
 
 namespace {

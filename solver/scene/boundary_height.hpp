@@ -27,8 +27,8 @@ std::optional<double> column_crossing(const double* values, int count, std::size
 std::vector<double> project_concentration(const NodeGrid& grid, const std::vector<double>& c,
                                           const std::vector<std::int32_t>* solid, int camera_axis);
 
-// The layer's initial value from a projected profile at t = 0: the mean of the image-row means
-// that are at least half the largest row mean (the rows inside the layer).
+// The layer's initial value from a projected profile at t = 0: the median of the image-row
+// means that are at least half the largest row mean (the rows inside the layer).
 double layer_value(const std::vector<double>& projected, int n_u, int n_z);
 
 struct BoundaryHeights {

@@ -80,14 +80,15 @@ std::string BoundaryReport::text() const {
   std::snprintf(line, sizeof line,
                 "boundary height: layer C0 = %.4g kg/m^3, h(0) = %.5g m, h(end) = %.5g m "
                 "(3D %.5g m), max %.5g m; approach stage max |h - h(0)| = %.3g m; %s "
-                "(wall time approach %.1f s, interaction %.1f s); U_p = %.4g m/s at t = %.4g s, "
-                "L = %.4g m, Re = %.4g (Eq. 35), Pe = %.4g (Eq. 36)\n",
+                "(wall time approach %.1f s, interaction %.1f s); U_p = %.4g m/s at t = %.4g s "
+                "(approach %.4g, interaction %.4g), L = %.4g m, Re = %.4g (Eq. 35), Pe = %.4g "
+                "(Eq. 36)\n",
                 layer_value, initial_height, final_height, final_height_3d, max_height,
                 approach_max_change,
                 reached ? ("interaction from t = " + format_number(interaction_time) + " s").c_str()
                         : "the bodies never reached the boundary",
                 approach_wall_s, interaction_wall_s, peak_fluid_speed, peak_speed_time,
-                longest_axis, reynolds(), peclet());
+                peak_speed_approach, peak_speed_interaction, longest_axis, reynolds(), peclet());
   return line;
 }
 
@@ -104,6 +105,8 @@ nlohmann::json BoundaryReport::to_json() const {
           {"stages_wall_s", {{"approach", approach_wall_s}, {"interaction", interaction_wall_s}}},
           {"peak_fluid_speed_m_s", peak_fluid_speed},
           {"peak_fluid_speed_time_s", peak_speed_time},
+          {"peak_fluid_speed_by_stage_m_s",
+           {{"approach", peak_speed_approach}, {"interaction", peak_speed_interaction}}},
           {"longest_axis_m", longest_axis},
           {"fluid_density_kg_m3", fluid_density},
           {"dynamic_viscosity_Pa_s", dynamic_viscosity},
@@ -162,6 +165,8 @@ void BoundaryHeightObserver::measure(const StepView& view, double body_bottom) {
     report_.peak_fluid_speed = speed;
     report_.peak_speed_time = view.time();
   }
+  double& stage_peak = interacting ? report_.peak_speed_interaction : report_.peak_speed_approach;
+  stage_peak = std::max(stage_peak, speed);
   char row[320];
   std::snprintf(row, sizeof row, "%.9g,%.9g,%.9g,%.6g,%d,%.9g,%d,%.6g", view.time(),
                 finite_or_null(h.projected), finite_or_null(h.three_d), h.three_d_std,

@@ -27,8 +27,9 @@ struct BoundaryReport {
   double approach_max_change = 0.0;  // max |h - h(0)| before the interaction stage [m]
   double interaction_time = -1.0;    // [s]; < 0: the bodies never reached the boundary
   double approach_wall_s = 0.0, interaction_wall_s = 0.0;
-  double peak_fluid_speed = 0.0, peak_speed_time = 0.0;  // U_p [m/s], when [s]
-  double longest_axis = 0.0;                             // L [m]
+  double peak_fluid_speed = 0.0, peak_speed_time = 0.0;            // U_p [m/s], when [s]
+  double peak_speed_approach = 0.0, peak_speed_interaction = 0.0;  // per stage [m/s]
+  double longest_axis = 0.0;                                       // L [m]
   double fluid_density = 0.0, dynamic_viscosity = 0.0, diffusion = 0.0;
   double final_body_bottom = 0.0;  // [m]
   double reynolds() const;         // rho_f U_p L / mu (Eq. 35)

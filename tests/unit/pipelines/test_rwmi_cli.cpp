@@ -155,15 +155,18 @@ TEST(RwmiCli, CheckPrintsThePlanAndWritesNothing) {
 
   const Result d = rwmi("check", dir);  // the embedded default scene
   ASSERT_EQ(d.exit_code, 0) << d.output;
-  EXPECT_TRUE(has(d.output, "10000000 particles")) << d.output;
-  EXPECT_TRUE(has(d.output, "11 outputs")) << d.output;
+  EXPECT_TRUE(has(d.output, "100000 particles")) << d.output;
+  EXPECT_TRUE(has(d.output, "25 outputs")) << d.output;
+  EXPECT_TRUE(has(d.output, "lbm on   dem on   fluid-particle on   solute-particle on"))
+      << d.output;
   EXPECT_EQ(file_count(dir), 1u);
 }
 
 TEST(RwmiCli, ShippedScenesAreValid) {
   for (const char* name : {"default.json", "paper_3_1_no_flow.json", "paper_3_1_constant_flow.json",
                            "lbm_channel_solute.json", "dem_pour.json", "dem_pour_AD.json",
-                           "fluid_particle_settling.json"}) {
+                           "fluid_particle_settling.json", "paper_3_2_A.json", "paper_3_2_B.json",
+                           "paper_3_2_C.json", "paper_3_2_sphere.json"}) {
     const Result r = rwmi(std::string("check '") + RWMI_SCENES_DIR + "/" + name + "'");
     EXPECT_EQ(r.exit_code, 0) << name << "\n" << r.output;
   }

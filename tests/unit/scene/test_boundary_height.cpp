@@ -61,6 +61,15 @@ TEST(BoundaryHeight, UniformLayerTopOnACellFace) {
   const auto c = layer(g, 3.0, [](int, int) { return 7; });
   const auto p = project_concentration(g, c, nullptr, 1);
   EXPECT_DOUBLE_EQ(layer_value(p, 8, 20), 3.0);
+  // A partly filled interface row (cloud-in-cell binning spreads the top face over two rows)
+  // leaves the layer value alone.
+  auto spread = c;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 8; ++i) {
+      spread[g.linear_index(i, j, 6)] = 3.0 * 0.875;
+      spread[g.linear_index(i, j, 7)] = 3.0 * 0.125;
+    }
+  EXPECT_DOUBLE_EQ(layer_value(project_concentration(g, spread, nullptr, 1), 8, 20), 3.0);
   const BoundaryHeights h = measure_boundary(g, c, nullptr, 1, 1.5);
   EXPECT_NEAR(h.projected, -0.01 + 7 * 0.002, 1e-12);
   EXPECT_NEAR(h.three_d, -0.01 + 7 * 0.002, 1e-12);

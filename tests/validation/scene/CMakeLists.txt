@@ -10,3 +10,12 @@ foreach(tier quick full)
   target_compile_definitions(scene_validation_${tier} PRIVATE
     RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RWMI_POUR_TIER_${upper}=1)
 endforeach()
+# Paper §3.2, a body settling into a dyed layer (issue 13): the reduced default scene in the
+# quick tier (seconds), shapes A-C at the paper's resolution in the full tier.
+foreach(tier quick full)
+  rwmi_add_test(settling_layer_${tier} SOURCES test_settling_layer.cpp
+    DEPS rwmi::scene LABELS ${tier})
+  string(TOUPPER ${tier} upper)
+  target_compile_definitions(settling_layer_${tier} PRIVATE
+    RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RWMI_SETTLING_TIER_${upper}=1)
+endforeach()
