@@ -258,6 +258,38 @@ TEST(RwmiCli, DefaultLikeSceneWritesSnapshotsAndMovie) {
   const bool ogv = fs::exists(dir / "result" / "movie.ogv");
   EXPECT_TRUE(mp4 || ogv);
   EXPECT_GT(fs::file_size(dir / "result" / (mp4 ? "movie.mp4" : "movie.ogv")), 1000u);
+  // The default scene is the paper's §3.2 case: h(t) as CSV and chart, stages and Re/Pe.
+  EXPECT_GT(fs::file_size(dir / "result" / "boundary_height.png"), 1000u);
+  std::ifstream csv(dir / "result" / "boundary_height.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time,height,", 0), 0u) << header;
+  EXPECT_TRUE(has(r.output, "boundary height: layer C0 = ")) << r.output;
+  EXPECT_TRUE(has(r.output, "Re = ")) << r.output;
+
+  // Synthetic experiment frames (two charts standing in for video frames at t = 0 and 5 ms)
+  // next to the snapshots, and an experiment h(t) over the run's.
+  fs::create_directories(dir / "experiment");
+  std::ofstream(dir / "experiment" / "h.csv") << "time,height\n0,0.05\n0.005,0.0501\n0.01,0.0502\n";
+  for (const char* name : {"frame_0.png", "frame_1.png"}) {
+    const Result c = rwmi(std::string("chart experiment/h.csv --x time --y height --width 120 "
+                                      "--height 160 --out experiment/") +
+                              name,
+                          dir);
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+  }
+  const Result p = rwmi("panel result --images experiment --fps 200 --t0 0 --height 120", dir);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(has(p.output, "2 pairs")) << p.output;
+  for (const char* f : {"panel_0000.png", "panel_0001.png", "panels.png"})
+    EXPECT_GT(fs::file_size(dir / "result" / "panels" / f), 1000u) << f;
+  const Result overlay = rwmi(
+      "chart result/boundary_height.csv --x time --y height --overlay experiment/h.csv --out "
+      "h.png",
+      dir);
+  ASSERT_EQ(overlay.exit_code, 0) << overlay.output;
+  EXPECT_TRUE(has(overlay.output, "2 series")) << overlay.output;
+  EXPECT_GT(fs::file_size(dir / "h.png"), 1000u);
 }
 
 // The dry DEM scene: `check` refuses a DEM step above the critical one (exit 2, the key, the
