@@ -1,5 +1,7 @@
 #include "vis/boundary_chart.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -87,6 +89,12 @@ ChartSpec boundary_height_chart(const std::string& run_csv, const std::string& e
     e.style = SeriesStyle::kPoints;
     spec.series.push_back(e);
   }
+  // Heights from a little below the lowest to a third above the highest: room for the legend.
+  double lo = projected.y.front(), hi = lo;
+  for (const Series& series : spec.series)
+    for (double y : series.y) lo = std::min(lo, y), hi = std::max(hi, y);
+  const double span = std::max(hi - lo, 1.0);
+  spec.y_range = std::array<double, 2>{lo - 0.1 * span, hi + 0.35 * span};
   return spec;
 }
 
