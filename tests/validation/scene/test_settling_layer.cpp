@@ -15,9 +15,9 @@
 // Full tier (each shape A, B, C at dx = 1 mm, tau = 0.5006, the scenes as shipped but without
 // snapshots): the body reaches the floor (its lowest surface point below 4 mm: the scene's DEM
 // floor is raised to 2 mm, plus 2 cells for the surface mesh and the resting body's rocking;
-// measured 2.0-2.7 mm at t = 1.5 s, released at 100 mm), the interaction stage starts, and h rises in it by more than
-// half the rise the body's volume alone causes (V / A = 2.6 mm); the ledger stays exact and no
-// solute enters the body.
+// measured 2.0-2.7 mm at t = 1.5 s, released at 100 mm), the interaction stage starts, and h rises
+// in it by more than half the rise the body's volume alone causes (V / A = 2.6 mm); the ledger
+// stays exact and no solute enters the body.
 #include <gtest/gtest.h>
 
 #include <cmath>
