@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <limits>
 
-#include "solver/common/error.hpp"
 #include "solver/scene/run_summary.hpp"
 
 namespace rwmi::scene {
@@ -75,8 +74,12 @@ double BoundaryReport::peclet() const {
 }
 
 std::string BoundaryReport::text() const {
+  char stage[128];
+  if (interaction_time >= 0)
+    std::snprintf(stage, sizeof stage, "interaction from t = %.4g s", interaction_time);
+  else
+    std::snprintf(stage, sizeof stage, "the bodies never reached the boundary");
   char line[768];
-  const bool reached = interaction_time >= 0;
   std::snprintf(line, sizeof line,
                 "boundary height: layer C0 = %.4g kg/m^3, h(0) = %.5g m, h(end) = %.5g m "
                 "(3D %.5g m), max %.5g m; approach stage max |h - h(0)| = %.3g m; %s "
@@ -84,11 +87,9 @@ std::string BoundaryReport::text() const {
                 "(approach %.4g, interaction %.4g), L = %.4g m, Re = %.4g (Eq. 35), Pe = %.4g "
                 "(Eq. 36)\n",
                 layer_value, initial_height, final_height, final_height_3d, max_height,
-                approach_max_change,
-                reached ? ("interaction from t = " + format_number(interaction_time) + " s").c_str()
-                        : "the bodies never reached the boundary",
-                approach_wall_s, interaction_wall_s, peak_fluid_speed, peak_speed_time,
-                peak_speed_approach, peak_speed_interaction, longest_axis, reynolds(), peclet());
+                approach_max_change, stage, approach_wall_s, interaction_wall_s, peak_fluid_speed,
+                peak_speed_time, peak_speed_approach, peak_speed_interaction, longest_axis,
+                reynolds(), peclet());
   return line;
 }
 

@@ -4,7 +4,9 @@
 // between them), columns of different heights (the projected view averages the columns' heights
 // only where each image column sees one height; the 3D variant averages all columns), solid
 // nodes (excluded from the projection and, with their columns, from the 3D mean), a linear
-// profile (linear interpolation is exact) and columns without a crossing.
+// profile (linear interpolation is exact) and columns without a crossing. Then the scene keys:
+// output.boundary_height and the broadside release "orientation": "max_projection_down", and
+// their errors naming the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +14,8 @@
 #include <vector>
 
 #include "solver/scene/boundary_height.hpp"
+#include "solver/scene/scene_parser.hpp"
+#include "tests/unit/scene/scene_test_helpers.hpp"
 
 using namespace rwmi;
 using namespace rwmi::scene;
@@ -122,6 +126,69 @@ TEST(BoundaryHeight, NoCrossingGivesNaN) {
   EXPECT_TRUE(std::isnan(h.three_d));
   EXPECT_EQ(h.three_d_columns, 0);
   EXPECT_EQ(layer_value(project_concentration(g, c, nullptr, 1), 4, 8), 0.0);
+}
+
+}  // namespace
+
+// --- scene keys: output.boundary_height and "orientation": "max_projection_down" ---------------
+
+namespace {
+
+using nlohmann::json;
+using rwmi::scene::testing::contains;
+using rwmi::scene::testing::error_of;
+
+json layer_scene() {
+  json s = json::parse(R"({
+    "domain": {"min": [0, 0, 0], "max": [0.02, 0.02, 0.04], "dx": 0.001,
+               "boundaries": "reflecting"},
+    "particles": {"gravity": [0, 0, -9.81],
+                  "bodies": [{"shape": "a", "position": [0.01, 0.01, 0.03],
+                              "orientation": "max_projection_down"}]},
+    "solute": {"diffusion": 1e-9, "sources": [{"type": "box", "min": [0, 0, 0],
+                                                "max": [0.02, 0.02, 0.01], "count": 100}]},
+    "output": {"boundary_height": {"camera_axis": "x", "level": 0.4}},
+    "numerics": {"dt": 1e-3, "steps": 2}
+  })");
+  s["particles"]["shapes"] =
+      json::array({{{"name", "a"},
+                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/A.json"},
+                    {"equivalent_radius", 0.004}}});
+  return s;
+}
+
+TEST(BoundaryHeightScene, ParsesTheKeysAndTurnsTheBodyBroadside) {
+  const Scene scene = build_scene(layer_scene(), ".");
+  EXPECT_TRUE(scene.output.boundary_height.enabled);
+  EXPECT_EQ(scene.output.boundary_height.camera_axis, 0);
+  EXPECT_DOUBLE_EQ(scene.output.boundary_height.level, 0.4);
+  // Shape A is prolate along its file frame's x: released broadside, x stays horizontal.
+  const BodyConfig& b = scene.bodies.initial[0];
+  const dem::ContactShape& c = scene.bodies.shapes[0].contact;
+  const Eigen::Quaterniond file_to_world = b.orientation * c.shape_to_principal;
+  EXPECT_NEAR((file_to_world * Vec3::UnitX()).z(), 0.0, 1e-9);
+}
+
+TEST(BoundaryHeightScene, BadInputNamesTheKey) {
+  json no_solute = layer_scene();
+  no_solute.erase("solute");
+  EXPECT_TRUE(contains(error_of(no_solute).what(), "output.boundary_height"));
+  json axis = layer_scene();
+  axis["output"]["boundary_height"]["camera_axis"] = "z";
+  EXPECT_TRUE(contains(error_of(axis).what(), "output.boundary_height.camera_axis"));
+  json level = layer_scene();
+  level["output"]["boundary_height"]["level"] = 1.0;
+  EXPECT_TRUE(contains(error_of(level).what(), "output.boundary_height.level"));
+  json tilted = layer_scene();
+  tilted["particles"]["gravity"] = json::array({1.0, 0.0, -9.81});
+  EXPECT_TRUE(contains(error_of(tilted).what(), "output.boundary_height"));
+  json orientation = layer_scene();
+  orientation["particles"]["bodies"][0]["orientation"] = "sideways";
+  EXPECT_TRUE(contains(error_of(orientation).what(), "particles.bodies[0].orientation"));
+  json weightless = layer_scene();
+  weightless["particles"]["gravity"] = json::array({0.0, 0.0, 0.0});
+  weightless["output"].erase("boundary_height");
+  EXPECT_TRUE(contains(error_of(weightless).what(), "particles.bodies[0].orientation"));
 }
 
 }  // namespace
