@@ -210,6 +210,14 @@ void describe_output(const Scene& scene, const ModulePlan& plan, Lines& out) {
                   std::to_string(r.width) + " x " + std::to_string(r.height) + " px" +
                   (r.movie ? ", movie at the end" : ""));
   }
+  if (o.boundary_height.enabled) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "        boundary height (paper 3.2): side view along %s, crossing at %.3g of "
+                  "the layer's initial concentration, boundary_height.csv at every output step",
+                  axis_name(o.boundary_height.camera_axis), o.boundary_height.level);
+    out.push_back(line);
+  }
 }
 
 }  // namespace
