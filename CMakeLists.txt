@@ -12,6 +12,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(RWMI_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(RWMI_BUILD_TESTS "Build unit, validation and regression tests" ON)
 option(RWMI_BUILD_BENCHMARKS "Build benchmarks" ON)
+option(RWMI_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/dev sanitize)"
+       OFF)
+option(RWMI_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang; implies RWMI_SANITIZE)"
+       OFF)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -32,6 +36,20 @@ if(RWMI_NATIVE)
   target_compile_options(rwmi_options INTERFACE -march=native)
 endif()
 target_include_directories(rwmi_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(RWMI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RWMI_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(RWMI_SANITIZE ON)
+  # Coverage feedback in every rwmi library; the fuzz executables link libFuzzer itself.
+  target_compile_options(rwmi_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
+if(RWMI_SANITIZE)
+  # Any report stops the program (no recovery), so a test or a fuzz run cannot pass over it.
+  target_compile_options(rwmi_options INTERFACE -fsanitize=address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(rwmi_options INTERFACE -fsanitize=address,undefined)
+endif()
 # Eigen's OpenMP-parallel matrix products block their sums by the thread count, so results
 # (e.g. the sphero-metaball core fit) would change with it; rwmi parallelises its own loops.
 target_compile_definitions(rwmi_options INTERFACE EIGEN_DONT_PARALLELIZE)

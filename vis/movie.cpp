@@ -15,6 +15,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/common/log.hpp"
+#include "solver/common/temporary_name.hpp"
 #include "vis/offscreen.hpp"
 
 namespace rwmi::vis {
@@ -43,7 +44,7 @@ MovieResult encode_mp4(const std::string& ffmpeg, const std::vector<std::string>
     fs::create_symlink(fs::absolute(frames[i]), staging / name);
   }
   const fs::path target = dir / "movie.mp4";
-  const fs::path temporary = dir / "movie.tmp.mp4";
+  const fs::path temporary = rwmi::unique_temporary_path(target, ".mp4");
   const fs::path log = dir / "movie.log";
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
@@ -66,7 +67,7 @@ MovieResult encode_mp4(const std::string& ffmpeg, const std::vector<std::string>
 
 MovieResult encode_theora(const std::vector<std::string>& frames, const fs::path& dir, double fps) {
   const fs::path target = dir / "movie.ogv";
-  const fs::path temporary = dir / "movie.tmp.ogv";
+  const fs::path temporary = rwmi::unique_temporary_path(target, ".ogv");
   auto first = read_image_rgb(frames.front());
   int dims[3];
   first->GetDimensions(dims);

@@ -33,10 +33,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
+
+#include "solver/common/error.hpp"
+#include "solver/common/temporary_name.hpp"
 
 namespace {
 
@@ -203,15 +207,21 @@ void write_png(vtkImageData* image, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const std::string temporary = path + ".tmp";
+  const std::string temporary = rwmi::unique_temporary_path(target, ".png").string();
   vtkNew<vtkPNGWriter> writer;
   writer->SetInputData(image);
   writer->SetCompressionLevel(3);  // zlib level 3: ~2x faster than the default 5, ~5% larger
   writer->SetFileName(temporary.c_str());
+  errno = 0;
   writer->Write();
-  if (writer->GetErrorCode() != 0 || !fs::exists(temporary))
-    throw std::runtime_error("cannot write PNG " + temporary);
-  fs::rename(temporary, target);
+  std::error_code error;
+  if (writer->GetErrorCode() == 0 && fs::exists(temporary)) fs::rename(temporary, target, error);
+  if (writer->GetErrorCode() != 0 || error) {
+    const int error_number = errno;
+    fs::remove(temporary, error);
+    throw rwmi::OutputError(path, "the PNG writer failed",
+                            rwmi::diagnose_write_failure(target.parent_path(), error_number));
+  }
 }
 
 vtkSmartPointer<vtkImageData> read_image_rgb(const std::string& path) {

@@ -10,11 +10,14 @@
 #include <vtkProperty.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "solver/common/error.hpp"
+#include "solver/common/temporary_name.hpp"
 #include "solver/common/timer.hpp"
 #include "vis/offscreen.hpp"
 #include "vis/snapshot_pipeline.hpp"
@@ -129,7 +132,7 @@ std::string SnapshotRenderer::write(const Frame& frame) {
                  written_.end());
   written_.emplace_back(frame.step, frame.time);
   const fs::path index = dir / "frames.csv";
-  const fs::path temporary = dir / "frames.csv.tmp";
+  const fs::path temporary = rwmi::unique_temporary_path(index);
   {
     std::ofstream out(temporary);
     out << "step,time,file\n";
@@ -138,7 +141,14 @@ std::string SnapshotRenderer::write(const Frame& frame) {
       std::snprintf(time, sizeof time, "%.17g", t);
       out << step << ',' << time << ',' << snapshot_file_name(step) << '\n';
     }
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw rwmi::OutputError(index.string(), "the frame list could not be written",
+                              rwmi::diagnose_write_failure(dir, errno));
+    }
   }
   fs::rename(temporary, index);
   return path;

@@ -24,6 +24,9 @@ void run_reporting_errors(CommandStatus& status, Body&& body) {
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "rwmi: error: %s\n", e.what());
     status.exit_code = kExitNumerical;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "rwmi: error: %s\n", e.what());
+    status.exit_code = e.exit_code();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rwmi: internal error: %s\n", e.what());
     status.exit_code = kExitInternal;

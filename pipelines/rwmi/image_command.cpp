@@ -26,8 +26,10 @@ void register_image_command(CLI::App& app, CommandStatus& status) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("image", "Metaball-Imaging: fit a metaball to a closed mesh");
   cmd->add_option("mesh", args->mesh, "surface mesh (.stl, .ply, .obj, .vtp)")->required();
-  cmd->add_option("--points", args->points, "number of control points (1-400)");
-  cmd->add_option("--samples", args->samples, "surface samples used by the fit");
+  cmd->add_option("--points", args->points, "number of control points (1-400)")
+      ->check(CLI::Range(1, 400));
+  cmd->add_option("--samples", args->samples, "surface samples used by the fit (1-1000000)")
+      ->check(CLI::Range(1, kMaxSurfaceSamples));
   cmd->add_option("--out", args->out, "write the metaball shape file (JSON)");
   cmd->add_option("--name", args->name, "name stored in the shape file");
   cmd->add_option("--decimate", args->decimate, "decimate the repaired mesh to ~N triangles");

@@ -1,5 +1,8 @@
 // rwmi run [SCENE] [--set key.path=value ...] [--out DIR] [--threads N]: runs a scene (the
 // embedded default scene when SCENE is omitted) and writes its outputs.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -9,6 +12,8 @@
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/scene_input.hpp"
 #include "solver/common/log.hpp"
+#include "solver/common/temporary_name.hpp"
+#include "solver/scene/module_plan.hpp"
 #include "solver/scene/run.hpp"
 #include "vis/snapshot_observer.hpp"
 
@@ -32,6 +37,14 @@ void prepare_output_dir(const std::filesystem::path& dir) {
   if (error || !std::filesystem::is_directory(dir))
     throw InputError("output.dir", "\"" + dir.string() + "\"",
                      "a folder that can be created and written (" + error.message() + ")");
+  // A folder that exists but refuses files (/proc, read-only, no permission): probe it.
+  const std::filesystem::path probe = unique_temporary_path(dir / "write-probe");
+  std::FILE* file = std::fopen(probe.c_str(), "wb");
+  if (!file || std::fclose(file) != 0)
+    throw InputError(
+        "output.dir", "\"" + dir.string() + "\"",
+        std::string("a folder where files can be written (") + std::strerror(errno) + ")");
+  std::filesystem::remove(probe, error);
 }
 
 int run(const RunArguments& args) {
@@ -41,6 +54,7 @@ int run(const RunArguments& args) {
   if (args.threads >= 0) options.threads = args.threads;
   if (args.quiet) options.log = nullptr;
   const std::filesystem::path dir = scene::run_output_dir(scene, options);
+  scene::check_memory_fits(scene::make_plan(scene));  // before the folder is created
   prepare_output_dir(dir);
   if (!args.quiet) std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
   // The solver renders nothing itself: snapshots and the movie are observers of the run.

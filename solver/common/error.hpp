@@ -30,6 +30,19 @@ class NumericalError : public std::runtime_error {
   long step_;
 };
 
+// An output file could not be written (unwritable folder, disk full). Names the file and the
+// cause; exit_code() is kExitInput when the folder cannot be written at all (permission,
+// read-only file system, not a folder) and kExitInternal otherwise (disk full, I/O error).
+// Files written before stay intact: every output goes to a temporary name first.
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(const std::string& path, const std::string& cause, int error_number);
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
 // Formats a double the way error messages and logs show it (shortest round-trip form).
 std::string format_number(double value);
 

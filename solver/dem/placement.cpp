@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "solver/common/checked_cast.hpp"
 #include "solver/common/rng.hpp"
 
 namespace rwmi::dem {
@@ -19,9 +20,22 @@ constexpr double kTwoPi = 6.283185307179586;
 // centres lie in its own or the 26 neighbouring cells.
 class SphereGrid {
  public:
-  SphereGrid(const Vec3& lo, const Vec3& hi, double cell) : lo_(lo), cell_(cell) {
+  // `cell` >= the largest diameter; it is enlarged until the grid has at most `max_cells`
+  // cells (larger cells stay correct, only slower), so tiny spheres in a large region cannot
+  // ask for more cells than memory holds, and every per-axis count fits an int.
+  SphereGrid(const Vec3& lo, const Vec3& hi, double cell, double max_cells) : lo_(lo) {
+    const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+    const double volume_cells = extent.x() / cell * (extent.y() / cell) * (extent.z() / cell);
+    if (!(volume_cells <= max_cells)) cell *= std::cbrt(volume_cells / max_cells);
+    for (;;) {
+      double total = 1.0;
+      for (int a = 0; a < 3; ++a) total *= std::max(1.0, std::ceil(extent[a] / cell));
+      if (total <= 2.0 * max_cells) break;
+      cell *= 1.25;  // rounding up of thin axes: grow until the product fits
+    }
+    cell_ = cell;
     for (int a = 0; a < 3; ++a)
-      n_[a] = std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / cell)));
+      n_[a] = static_cast<int>(std::max(1.0, std::ceil(extent[a] / cell)));
     cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
   }
   void add(const Sphere& s) {
@@ -47,15 +61,14 @@ class SphereGrid {
  private:
   std::array<int, 3> cell_of(const Vec3& x) const {
     std::array<int, 3> c{};
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / cell_)), 0, n_[a] - 1);
+    for (int a = 0; a < 3; ++a) c[a] = clamped_cell((x[a] - lo_[a]) / cell_, n_[a]);
     return c;
   }
   std::size_t index(const std::array<int, 3>& c) const {
     return static_cast<std::size_t>(c[0]) + n_[0] * (static_cast<std::size_t>(c[1]) + n_[1] * c[2]);
   }
   Vec3 lo_;
-  double cell_;
+  double cell_ = 0.0;
   std::array<int, 3> n_{};
   std::vector<std::vector<int>> cells_;
   std::vector<Sphere> spheres_;
@@ -70,7 +83,10 @@ std::vector<Vec3> random_sequential_fill(const Vec3& lo, const Vec3& hi,
   for (double r : radii) largest = std::max(largest, r);
   for (const Sphere& s : occupied) largest = std::max(largest, s.radius);
   // Occupied spheres may lie outside the region: the grid covers both (clamped cells).
-  SphereGrid grid(lo, hi, std::max(2.0 * largest, 1e-300));
+  // About four cells per sphere, at least 4096 and at most 2^24 in all.
+  const double spheres = static_cast<double>(radii.size() + occupied.size());
+  SphereGrid grid(lo, hi, std::max(2.0 * largest, 1e-300),
+                  std::clamp(4.0 * spheres, 4096.0, 16777216.0));
   for (const Sphere& s : occupied) grid.add(s);
   // Largest first (the big holes are taken before small spheres fragment the space), the
   // result in the given order.

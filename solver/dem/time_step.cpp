@@ -32,6 +32,12 @@ int dem_sub_steps(double fluid_dt, double dem_dt) {
     throw InputError("numerics.dem_dt", format_number(dem_dt), "> 0 s");
   const double ratio = fluid_dt / dem_dt;
   const double n = std::round(ratio);
+  if (!(n <= kMaxDemSubSteps))
+    throw InputError("numerics.dem_dt", format_number(dem_dt),
+                     "at least numerics.dt / " + format_number(kMaxDemSubSteps) + " = " +
+                         format_number(fluid_dt / kMaxDemSubSteps) + " s (at most " +
+                         format_number(kMaxDemSubSteps) + " DEM sub-steps per step; now " +
+                         format_number(ratio) + ")");
   if (n < 1.0 || std::abs(ratio - n) > 1e-6 * ratio)
     throw InputError("numerics.dem_dt", format_number(dem_dt),
                      "fluid step / an integer (fluid step " + format_number(fluid_dt) + " s)");

@@ -23,6 +23,8 @@ double critical_time_step(double mass, double min_inertia, double lever, double 
 
 // Number of DEM sub-steps per fluid step; throws rwmi::InputError("numerics.dem_dt") unless
 // fluid_dt / dem_dt is an integer (to 1e-6 relative).
+// Most DEM sub-steps per fluid step (numerics.dt / numerics.dem_dt).
+constexpr double kMaxDemSubSteps = 1e6;
 int dem_sub_steps(double fluid_dt, double dem_dt);
 
 }  // namespace rwmi::dem

@@ -9,8 +9,14 @@ class vtkPolyData;
 
 namespace rwmi {
 
-// Throws InputError for a missing file, an unknown extension or an empty mesh.
+// Throws InputError for a missing file, an unknown extension, a malformed file (checked by
+// rwmi's own readers, solver/imaging/mesh_readers.hpp, before any VTK filter runs) or an empty
+// mesh.
 vtkSmartPointer<vtkPolyData> read_surface_mesh(const std::string& path);
+// The same from the file's bytes; `format` is stl, ply, obj or vtp; `key` names it in errors.
+vtkSmartPointer<vtkPolyData> surface_mesh_from_bytes(const std::string& bytes,
+                                                     const std::string& format,
+                                                     const std::string& key);
 // By extension: .vtp, .ply (binary), .stl (binary). Written to a temporary name and renamed.
 void write_surface_mesh(const std::string& path, vtkPolyData* mesh);
 

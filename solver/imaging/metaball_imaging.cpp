@@ -333,6 +333,9 @@ Metaball to_mesh_frame(const Metaball& shape, const NormalisedMesh& mesh) {
 ImagingResult metaball_imaging(vtkPolyData* closed_mesh, const ImagingOptions& options) {
   if (options.control_points < 1 || options.control_points > 400)
     throw InputError("points", std::to_string(options.control_points), "1 to 400");
+  if (options.surface_samples < 1 || options.surface_samples > kMaxSurfaceSamples)
+    throw InputError("samples", std::to_string(options.surface_samples),
+                     "1 to " + std::to_string(kMaxSurfaceSamples) + " surface samples");
   const NormalisedMesh mesh = normalise_mesh(closed_mesh);
   std::vector<Vec3> surface, normals;
   sample_mesh_surface(mesh.triangles, options.surface_samples, options.seed, surface, normals);

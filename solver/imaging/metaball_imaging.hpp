@@ -27,11 +27,14 @@ class vtkPolyData;
 
 namespace rwmi {
 
+// Most surface samples a fit accepts (rwmi image --samples).
+constexpr int kMaxSurfaceSamples = 1000000;
+
 struct ImagingOptions {
   int control_points = 40;
-  int surface_samples = 3000;
-  int interior_grid = 40;  // interior samples on a grid this many cells across
-  int iterations = 100;    // Levenberg–Marquardt iterations
+  int surface_samples = 3000;  // 1 to kMaxSurfaceSamples
+  int interior_grid = 40;      // interior samples on a grid this many cells across
+  int iterations = 100;        // Levenberg–Marquardt iterations
   unsigned seed = 1;
 };
 

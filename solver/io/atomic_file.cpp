@@ -2,32 +2,37 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
+
+#include "solver/common/error.hpp"
+#include "solver/common/temporary_name.hpp"
 
 namespace rwmi::io {
 
 namespace fs = std::filesystem;
 
 fs::path temporary_path_for(const fs::path& final_path) {
-  const std::string name =
-      "." + final_path.filename().string() + ".tmp-" + std::to_string(static_cast<long>(getpid()));
-  return final_path.parent_path() / name;
+  return unique_temporary_path(final_path);
 }
 
 void write_atomically(const fs::path& final_path,
                       const std::function<void(const fs::path&)>& write) {
   const fs::path temporary = temporary_path_for(final_path);
   try {
+    errno = 0;
     write(temporary);
-    if (!fs::exists(temporary))
-      throw std::runtime_error("writer produced no file for " + final_path.string());
+    if (!fs::exists(temporary)) throw std::runtime_error("the writer produced no file");
     fs::rename(temporary, final_path);
-  } catch (...) {
+  } catch (const std::exception& e) {
+    const int error_number = errno;
     std::error_code ignored;
     fs::remove(temporary, ignored);
-    throw;
+    throw OutputError(final_path.string(), e.what(),
+                      diagnose_write_failure(final_path.parent_path(), error_number));
   }
 }
 
@@ -36,7 +41,7 @@ void write_text_atomically(const fs::path& final_path, const std::string& text) 
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    if (!out) throw std::runtime_error("the text could not be written");
   });
 }
 

@@ -4,8 +4,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <string>
 #include <type_traits>
 
+#include "solver/common/checked_cast.hpp"
+#include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/rng.hpp"
 #include "solver/rwm/normal_batch.hpp"
@@ -19,14 +23,22 @@ namespace {
 
 // Wraps q into [lo, hi) for a periodic axis. Far excursions (several periods) are reduced with
 // floor first; the final guard handles lo - tiny + L rounding up to hi.
+// A step so long that the reduction leaves q more than a few periods out (|q| / length beyond
+// 2^52: the position has no digits left inside the domain) makes q NaN, which the step's
+// finiteness check reports as a blow-up (never a loop of 10^16 iterations).
 void wrap_periodic(double& q, double lo, double hi) {
   const double length = hi - lo;
   if (q < lo - 4.0 * length || q >= hi + 4.0 * length) {
     q -= length * std::floor((q - lo) / length);
   }
-  while (q < lo) q += length;
-  while (q >= hi) q -= length;
-  if (q < lo) q = lo;
+  for (int k = 0; k < 8 && q < lo; ++k) q += length;
+  for (int k = 0; k < 8 && q >= hi; ++k) q -= length;
+  if (q < lo - length || q >= hi + length || !std::isfinite(q))
+    q = std::numeric_limits<double>::quiet_NaN();
+  else if (q < lo)
+    q = lo;
+  else if (q >= hi)
+    q = std::nextafter(hi, lo);
 }
 
 // Both faces reflecting: the reflections form a 2L-periodic triangle wave, used directly for
@@ -40,7 +52,9 @@ int reflect_or_leave(double& q, int axis, double lo, double hi, FaceBoundary low
     if (r < 0.0) r += 2.0 * length;
     q = (r > length) ? hi - (r - length) : lo + r;
   }
-  for (;;) {
+  // At most a few reflections remain (far steps were folded above); a non-finite q falls
+  // through both tests and is reported by the step's finiteness check.
+  for (int k = 0; k < 64; ++k) {
     if (q < lo) {
       if (low == FaceBoundary::kOpen) return 2 * axis;
       q = 2.0 * lo - q;  // image reflection about the face x = lo
@@ -51,6 +65,8 @@ int reflect_or_leave(double& q, int axis, double lo, double hi, FaceBoundary low
       return -1;
     }
   }
+  q = std::numeric_limits<double>::quiet_NaN();  // still outside: a step beyond any meaning
+  return -1;
 }
 
 }  // namespace
@@ -97,7 +113,32 @@ struct SamplerTraits {
 
 struct LeftCounts {
   std::atomic<std::uint64_t> face[6];
+  // Particles whose new position is not finite, and the smallest id among them.
+  std::atomic<std::uint64_t> nonfinite{0};
+  std::atomic<std::uint64_t> first_nonfinite_id{~std::uint64_t{0}};
 };
+
+bool finite3(double x, double y, double z) {
+  return std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+}
+
+// After the boundaries of one block: counts the particles whose position is not finite. Their
+// NaN is never taken for a removal mark (SoluteParticles::is_marked tests the mark's own bit
+// pattern), and finish_step stops the run before anything is removed.
+void count_nonfinite(const SoluteParticles& p, index_t b, int m, LeftCounts& left) {
+  std::uint64_t count = 0, first = ~std::uint64_t{0};
+  for (int i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(b + i);
+    if (SoluteParticles::is_marked(p.x[k]) || finite3(p.x[k], p.y[k], p.z[k])) continue;
+    ++count;
+    first = std::min(first, p.id[k]);
+  }
+  if (count == 0) return;
+  left.nonfinite.fetch_add(count, std::memory_order_relaxed);
+  std::uint64_t seen = left.first_nonfinite_id.load();
+  while (first < seen && !left.first_nonfinite_id.compare_exchange_weak(seen, first)) {
+  }
+}
 
 template <class Sampler>
 void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& domain,
@@ -142,6 +183,8 @@ void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& 
       std::memcpy(p.z_prev.data() + b, bz, m * sizeof(double));
     }
     int outside = 0;
+    // s - s is 0 for a finite sum and NaN otherwise: one subtraction per particle.
+    double finite_sum = 0.0;
     if constexpr (SamplerTraits<Sampler>::kZero || SamplerTraits<Sampler>::kConstant) {
       for (int i = 0; i < m; ++i) {
         const double qx = bx[i] + cx + sigma * n0[i];
@@ -150,6 +193,7 @@ void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& 
         bx[i] = qx;
         by[i] = qy;
         bz[i] = qz;
+        finite_sum += (qx + qy + qz) - (qx + qy + qz);
         outside |= (qx < lox) | (qx >= hix) | (qy < loy) | (qy >= hiy) | (qz < loz) | (qz >= hiz);
       }
     } else {
@@ -166,6 +210,7 @@ void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& 
         bx[i] = qx;
         by[i] = qy;
         bz[i] = qz;
+        finite_sum += (qx + qy + qz) - (qx + qy + qz);
         outside |= (qx < lox) | (qx >= hix) | (qy < loy) | (qy >= hiy) | (qz < loz) | (qz >= hiz);
       }
     }
@@ -175,13 +220,23 @@ void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& 
         if (face >= 0) ++local_left[face];
       }
     }
+    if (outside || finite_sum != 0.0) count_nonfinite(p, b, m, left);
   }
   for (int f = 0; f < 6; ++f) {
     if (local_left[f]) left.face[f].fetch_add(local_left[f], std::memory_order_relaxed);
   }
 }
 
-void finish_step(SoluteParticles& p, const LeftCounts& left, SoluteLedger& ledger) {
+void finish_step(SoluteParticles& p, const LeftCounts& left, SoluteLedger& ledger,
+                 std::uint64_t step) {
+  if (const std::uint64_t bad = left.nonfinite.load())
+    throw NumericalError(static_cast<long>(step),
+                         "solute particle id " + std::to_string(left.first_nonfinite_id.load()),
+                         std::to_string(bad) +
+                             " solute particle position(s) became non-finite or moved too far "
+                             "to place in the domain",
+                         "check the flow velocity, solute.diffusion and numerics.dt (a step "
+                         "should move a particle much less than the domain size)");
   std::uint64_t total = 0;
   for (int f = 0; f < 6; ++f) {
     const std::uint64_t n = left.face[f].load();
@@ -225,7 +280,7 @@ void random_walk_step(SoluteParticles& particles, const VelocitySampler& sampler
             kNormalBatch);
       },
       sampler);
-  finish_step(particles, left, ledger);
+  finish_step(particles, left, ledger, step);
 }
 
 void random_walk_step_reference(SoluteParticles& particles, const VelocitySampler& sampler,
@@ -248,7 +303,9 @@ void random_walk_step_reference(SoluteParticles& particles, const VelocitySample
     const int face = apply_boundaries(particles, i, domain);
     if (face >= 0) left.face[face].fetch_add(1);
   }
-  finish_step(particles, left, ledger);
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    count_nonfinite(particles, static_cast<index_t>(i), 1, left);
+  finish_step(particles, left, ledger, step);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -279,9 +336,9 @@ void sort_by_cell(SoluteParticles& particles, const NodeGrid& grid) {
   std::uint32_t* keys = s.keys.data();
   const double inv_dx = 1.0 / grid.dx, lox = grid.lo.x(), loy = grid.lo.y(), loz = grid.lo.z();
   for_each_index(n, [=](index_t p) {
-    const int i = std::clamp(static_cast<int>(std::floor((x[p] - lox) * inv_dx)), 0, nx - 1);
-    const int j = std::clamp(static_cast<int>(std::floor((y[p] - loy) * inv_dx)), 0, ny - 1);
-    const int k = std::clamp(static_cast<int>(std::floor((z[p] - loz) * inv_dx)), 0, nz - 1);
+    const int i = clamped_cell((x[p] - lox) * inv_dx, nx);
+    const int j = clamped_cell((y[p] - loy) * inv_dx, ny);
+    const int k = clamped_cell((z[p] - loz) * inv_dx, nz);
     keys[p] = (static_cast<std::uint32_t>(i) >> shift) +
               groups_x * (static_cast<std::uint32_t>(j) + static_cast<std::uint32_t>(ny) * k);
   });

@@ -1,5 +1,6 @@
 #include "solver/rwm/solute_particles.hpp"
 
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -55,7 +56,7 @@ void SoluteParticles::track_previous(bool on) {
 }
 
 void SoluteParticles::mark_for_removal(std::size_t i) {
-  x[i] = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(&x[i], &kRemovalMark, sizeof(double));
 }
 
 namespace {

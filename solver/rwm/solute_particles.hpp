@@ -5,6 +5,7 @@
 // the thread count.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "solver/common/vec.hpp"
@@ -31,11 +32,18 @@ class SoluteParticles {
   void track_previous(bool on);
   bool tracks_previous() const { return track_previous_; }
 
-  // Marks particle i for removal (its x becomes NaN); remove_marked() then drops every marked
-  // particle, keeping the order of the others (stable, so results stay deterministic), and
-  // returns how many it removed. Works on the *_prev arrays too when they are kept.
+  // Marks particle i for removal (its x becomes a NaN with rwmi's own payload, kRemovalMark);
+  // remove_marked() then drops every marked particle, keeping the order of the others (stable,
+  // so results stay deterministic), and returns how many it removed. Works on the *_prev
+  // arrays too when they are kept. A NaN from arithmetic (a blow-up) has another bit pattern:
+  // it is never taken for a mark, so it is reported, not silently deleted.
   void mark_for_removal(std::size_t i);
-  static bool is_marked(double x_value) { return x_value != x_value; }
+  static constexpr std::uint64_t kRemovalMark = 0x7ff8'0000'4d41'524bULL;  // quiet NaN "MARK"
+  static bool is_marked(double x_value) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x_value, sizeof bits);
+    return bits == kRemovalMark;
+  }
   std::size_t remove_marked();
 
   // Removes particles whose keep[i] is false (same stable order); returns how many it removed.

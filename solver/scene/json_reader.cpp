@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "solver/common/error.hpp"
+#include "solver/common/json_text.hpp"
 
 namespace rwmi::scene {
 
@@ -12,9 +13,7 @@ std::string show_vec(const Vec3& v) {
 }
 
 std::string show(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 80) text = text.substr(0, 77) + "...";
-  return text;
+  return json_excerpt(value, 80);
 }
 
 std::string one_of(const std::vector<std::string>& choices) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "solver/common/error.hpp"
+#include "solver/common/memory.hpp"
 #include "solver/common/units.hpp"
 
 namespace rwmi::scene {
@@ -226,12 +227,23 @@ std::string describe_plan(const Scene& scene, const ModulePlan& plan) {
   lines.push_back("time: dt = " + format_number(n.dt) + " s, " + std::to_string(n.steps) +
                   " steps, end time " + format_number(n.end_time) + " s");
   describe_output(scene, plan, lines);
-  lines.push_back("memory estimate: " + format_bytes(plan.memory_bytes));
+  lines.push_back("memory estimate: " + format_bytes(plan.memory_bytes) +
+                  "; this machine: " + describe_available_memory());
   for (const auto& [what, bytes] : plan.memory)
     lines.push_back("  " + what + ": " + format_bytes(bytes));
   std::string text;
   for (const std::string& line : lines) text += line + "\n";
   return text;
+}
+
+void check_memory_fits(const ModulePlan& plan) {
+  const double available = available_memory_bytes();
+  if (plan.memory_bytes <= available) return;
+  throw InputError(
+      "(scene)", "a memory estimate of " + format_bytes(plan.memory_bytes),
+      "a scene that fits in the memory this process may use: " + describe_available_memory() +
+          " (rwmi check lists the estimate by item; coarsen domain.dx or use "
+          "fewer solute particles or bodies)");
 }
 
 }  // namespace rwmi::scene

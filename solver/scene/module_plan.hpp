@@ -31,6 +31,9 @@ ModulePlan make_plan(const Scene& scene);
 
 // Multi-line, human-readable plan: units, modules, lattice, solute, output schedule, memory.
 std::string describe_plan(const Scene& scene, const ModulePlan& plan);
+// Throws InputError naming the estimate when plan.memory_bytes exceeds the memory this
+// process may use (solver/common/memory.hpp): `rwmi run` refuses before writing anything.
+void check_memory_fits(const ModulePlan& plan);
 
 // "1.5 GiB", "12.0 MiB", ...
 std::string format_bytes(double bytes);

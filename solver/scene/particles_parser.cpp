@@ -5,6 +5,7 @@
 #include <map>
 
 #include "solver/common/error.hpp"
+#include "solver/common/memory.hpp"
 #include "solver/dem/contact_shape_metaball.hpp"
 #include "solver/dem/placement.hpp"
 #include "solver/dem/shape_bounds.hpp"
@@ -12,6 +13,7 @@
 #include "solver/scene/json_reader.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/shape/mass_properties.hpp"
+#include "solver/shape/metaball.hpp"
 #include "solver/shape/shape_file.hpp"
 
 namespace rwmi::scene {
@@ -166,6 +168,14 @@ BodyConfig read_body(const json& value, const std::string& path, const BodiesCon
 void read_fill(const json& value, const std::string& path, const DomainConfig& d, BodiesConfig& p) {
   JsonObject o(value, path, {"count", "shapes", "material", "min", "max", "seed", "speed"});
   const long long count = o.integer("count", 1, 10000000);
+  // Placement and the DEM state take about kBodyBytes per body (the module plan's estimate):
+  // a count that cannot fit is refused before placement allocates it.
+  constexpr double kBodyBytes = 3000.0;
+  if (static_cast<double>(count) * kBodyBytes > available_memory_bytes())
+    throw InputError(o.key_path("count"), std::to_string(count),
+                     "a count whose bodies fit in memory: " + std::to_string(count) + " x " +
+                         format_number(kBodyBytes) + " bytes exceeds " +
+                         describe_available_memory());
   const json& names = array_at(o.raw("shapes"), o.key_path("shapes"));
   std::vector<int> shapes;
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -245,6 +255,54 @@ dem::PrescribedAcceleration read_oscillation(const json& value, const std::strin
   return a;
 }
 
+// Explicit bodies must not start inside each other: a body whose centre of mass lies inside
+// another body's surface (Eq. 3, f >= 1) overlaps it beyond what any contact can resolve (two
+// coincident bodies have no contact normal at all). Pairs whose bounding spheres are apart are
+// skipped; random fills never overlap (placement by bounding spheres).
+void check_explicit_overlaps(const dem::DemSystem& system, const BodiesConfig& p,
+                             std::size_t explicit_count) {
+  const dem::RigidBodies& b = system.bodies();
+  for (std::size_t i = 0; i < explicit_count; ++i)
+    for (std::size_t j = i + 1; j < explicit_count; ++j) {
+      const double reach = p.shapes[b.shape[i]].contact.bounding_radius +
+                           p.shapes[b.shape[j]].contact.bounding_radius;
+      if ((b.position[i] - b.position[j]).squaredNorm() >= reach * reach) continue;
+      const bool j_in_i =
+          value_world(p.shapes[b.shape[i]].shape, system.shape_frame_pose(i), b.position[j]) >= 1.0;
+      const bool i_in_j =
+          value_world(p.shapes[b.shape[j]].shape, system.shape_frame_pose(j), b.position[i]) >= 1.0;
+      if (j_in_i || i_in_j)
+        throw InputError(item("particles.bodies", j) + ".position", show_vec(b.position[j]),
+                         "a position where the body does not overlap particles.bodies[" +
+                             std::to_string(i) + "] at " + show_vec(b.position[i]) +
+                             " m (the centre of one lies inside the other)");
+    }
+}
+
+// A body resting on a contact compresses it by m |a| / k_n (a = gravity plus the prescribed
+// oscillation); beyond half the dilation radius R_s the spring cannot hold the body and it
+// passes through walls and other bodies.
+void check_weight_against_stiffness(const dem::DemSystem& system, const BodiesConfig& p) {
+  const double accel = p.forces.gravity.norm() + std::abs(p.forces.oscillation.amplitude);
+  if (!(accel > 0.0)) return;
+  const dem::RigidBodies& b = system.bodies();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.fixed[i] || b.driven[i]) continue;
+    const double k = system.config().materials[b.material[i]].normal_stiffness;
+    const double rs = p.shapes[b.shape[i]].contact.dilation;
+    const double limit = 0.5 * rs * k / b.mass[i];
+    if (!(accel <= limit))
+      throw InputError("particles.gravity", show_vec(p.forces.gravity),
+                       "an acceleration (with particles.oscillation.amplitude) of at most " +
+                           format_number(limit) + " m/s^2: body " + std::to_string(i) + " (mass " +
+                           format_number(b.mass[i]) +
+                           " kg) would compress its contacts by m|a|/k_n = " +
+                           format_number(b.mass[i] * accel / k) +
+                           " m, more than half its dilation radius " + format_number(rs) +
+                           " m; raise the material's normal_stiffness or lower the acceleration");
+  }
+}
+
 }  // namespace
 
 BodiesConfig read_particles(const json& value, const DomainConfig& d, double fluid_density,
@@ -295,6 +353,7 @@ BodiesConfig read_particles(const json& value, const DomainConfig& d, double flu
     for (std::size_t i = 0; i < bodies.size(); ++i)
       p.initial.push_back(read_body(bodies[i], item("particles.bodies", i), p, d));
   }
+  p.explicit_count = p.initial.size();
   if (o.has("fill")) {
     const json& fills = array_at(o.raw("fill"), "particles.fill");
     for (std::size_t i = 0; i < fills.size(); ++i)
@@ -320,6 +379,8 @@ void finish_dem(const json& numerics, Scene& scene) {
   p.safety =
       n.contains("dem_safety") ? number_at(n.at("dem_safety"), "numerics.dem_safety", safety) : 0.2;
   const auto system = make_dem_system(scene);
+  check_explicit_overlaps(*system, p, p.explicit_count);
+  check_weight_against_stiffness(*system, p);
   p.critical_dt = system->critical_time_step();
   const double allowed = p.safety * p.critical_dt;
   if (n.contains("dem_dt")) {
@@ -337,8 +398,17 @@ void finish_dem(const json& numerics, Scene& scene) {
     p.sub_steps = dem::dem_sub_steps(dt, p.dem_dt);
   } else {
     // Only fixed or driven bodies: nothing responds to forces, the critical step is infinite; one
-    // sub-step per step.
-    p.sub_steps = std::max(1LL, static_cast<long long>(std::ceil(dt / allowed * (1 - 1e-12))));
+    // sub-step per step. The ratio is checked before it becomes an integer.
+    const double needed = std::ceil(dt / allowed * (1 - 1e-12));
+    if (!(needed <= dem::kMaxDemSubSteps))
+      throw InputError("numerics.dt", format_number(dt),
+                       "at most " + format_number(dem::kMaxDemSubSteps * allowed) +
+                           " s: these particles need DEM sub-steps of at most " +
+                           format_number(allowed) + " s (numerics.dem_safety " +
+                           format_number(p.safety) + " x the critical step " +
+                           format_number(p.critical_dt) + " s), and a step holds at most " +
+                           format_number(dem::kMaxDemSubSteps) + " of them");
+    p.sub_steps = std::max(1LL, static_cast<long long>(needed));
     p.dem_dt = dt / static_cast<double>(p.sub_steps);
   }
   // The DEM's own consistency checks (periodic lengths against the particle size, materials).

@@ -125,6 +125,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   Stopwatch total;
   const ScopedThreadCount threads(options.threads ? *options.threads : scene.numerics.threads);
   const ModulePlan plan = make_plan(scene);
+  check_memory_fits(plan);
   const fs::path dir = run_output_dir(scene, options);
   if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
 

@@ -118,6 +118,7 @@ struct BodiesConfig {
   std::vector<std::string> material_names;
   std::vector<dem::Material> materials;
   std::vector<BodyConfig> initial;    // explicit bodies, then the fills, in file order
+  std::size_t explicit_count = 0;     // the first explicit_count of initial are particles.bodies
   dem::BodyForces forces;             // gravity, buoyancy (fluid.density), Eq. 37 oscillation
   std::vector<dem::PlaneWall> walls;  // particles.walls plus every non-periodic domain face
   double dem_dt = 0.0;                // DEM sub-step [s] (numerics.dem_dt)

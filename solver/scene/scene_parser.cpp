@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "solver/common/error.hpp"
+#include "solver/common/json_text.hpp"
 #include "solver/scene/fluid_parser.hpp"
 #include "solver/scene/json_reader.hpp"
 #include "solver/scene/particles_parser.hpp"
@@ -247,15 +248,7 @@ void check_particle_combination(const Scene& scene) {
 }  // namespace
 
 json parse_json_text(const std::string& text, const std::string& origin) {
-  try {
-    return json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    const auto colon = what.find("parse error");
-    throw InputError(origin,
-                     "not valid JSON (" + what.substr(colon == std::string::npos ? 0 : colon) + ")",
-                     "a JSON document (comments allowed)");
-  }
+  return parse_json_strict(text, origin);
 }
 
 void apply_override(json& scene, const std::string& assignment) {
@@ -265,15 +258,15 @@ void apply_override(json& scene, const std::string& assignment) {
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   json value;
-  try {
-    value = json::parse(text);
-  } catch (const json::parse_error&) {
-    value = text;  // a bare word: a string
-  }
+  if (!try_parse_json_strict(text, "--set " + key, value)) value = text;  // a bare word
   json* node = &scene;
   std::string walked;
   size_t start = 0;
-  while (true) {
+  for (int level = 0;; ++level) {
+    if (level >= kMaxJsonDepth)
+      throw InputError(
+          "--set " + key, "a key path of more than " + std::to_string(kMaxJsonDepth) + " levels",
+          "a dotted path into the scene (at most " + std::to_string(kMaxJsonDepth) + " levels)");
     const auto dot = key.find('.', start);
     const std::string part = key.substr(start, dot == std::string::npos ? dot : dot - start);
     if (part.empty())
@@ -327,12 +320,8 @@ Scene load_scene_text(const std::string& text, const std::string& origin,
 }
 
 Scene load_scene_file(const fs::path& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || fs::is_directory(path))
-    throw InputError("SCENE", "\"" + path.string() + "\"", "a readable JSON scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_scene_text(text.str(), path.string(), overrides, path.parent_path());
+  const std::string text = read_input_file(path, "SCENE");
+  return load_scene_text(text, path.string(), overrides, path.parent_path());
 }
 
 }  // namespace rwmi::scene

@@ -1,0 +1,10 @@
+// libFuzzer target: surface-mesh files (tests/fuzz/README.md).
+#include <cstddef>
+#include <cstdint>
+
+#include "tests/fuzz/fuzz_entries.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  rwmi::fuzz::mesh_input(data, size);
+  return 0;
+}
