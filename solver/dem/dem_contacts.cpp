@@ -193,6 +193,10 @@ void DemSystem::sum_pair_outputs() {
   for (std::size_t p = 0; p < outputs_.size(); ++p) {  // serial, in pair order: deterministic
     const PairOutput& o = outputs_[p];
     add_stats(o.record);
+    if (o.record.status == ContactStatus::kFailed && stats_.failed_i < 0) {
+      stats_.failed_i = static_cast<long>(pairs_[p].i);
+      stats_.failed_j = static_cast<long>(pairs_[p].j);
+    }
     if (!o.record.touching) continue;
     const std::size_t i = pairs_[p].i, j = pairs_[p].j;
     bodies_.force[i] -= o.force_on_j;
@@ -265,6 +269,10 @@ void DemSystem::sum_wall_outputs() {
     for (std::size_t w = 0; w < nw; ++w) {
       const WallOutput& o = wall_outputs_[i * nw + w];
       add_stats(o.record);
+      if (o.record.status == ContactStatus::kFailed && stats_.failed_i < 0) {
+        stats_.failed_i = static_cast<long>(i);
+        stats_.failed_wall = static_cast<long>(w);
+      }
       if (!o.record.touching) continue;
       ++stats_.wall_contacts;
       bodies_.force[i] += o.force;

@@ -53,9 +53,12 @@ struct ContactStats {
   std::size_t candidate_pairs = 0;  // from the broad phase
   std::size_t contacts = 0;         // touching pairs + wall contacts
   std::size_t wall_contacts = 0;
-  std::size_t fallbacks = 0;       // solved after the warm start failed
-  std::size_t approximate = 0;     // polish failed, Eq. 8 estimate used
-  std::size_t failed = 0;          // no estimate at all (treated as no contact)
+  std::size_t fallbacks = 0;    // solved after the warm start failed
+  std::size_t approximate = 0;  // polish failed, Eq. 8 estimate used
+  std::size_t failed = 0;       // no estimate at all (treated as no contact)
+  // The first failed solve of the step: bodies failed_i and failed_j, or body failed_i and
+  // wall failed_wall (failed_j = -1); -1 when none failed.
+  long failed_i = -1, failed_j = -1, failed_wall = -1;
   std::size_t solved = 0;          // pairs whose narrow phase ran this step (others: clear)
   std::size_t iterations = 0;      // Newton iterations, all pairs
   double max_overlap_ratio = 0.0;  // max delta / R_s over contacts

@@ -21,13 +21,20 @@ namespace rwmi {
 
 namespace {
 
+// Beyond this many domain lengths from the domain a coordinate keeps no digits that place it
+// inside (a double has 53 bits, 2^50 ~ 1e15): wrapping or folding it would give noise. Such a
+// coordinate becomes NaN, which the step's finiteness check reports as a blow-up (exit 3),
+// never a loop of 10^16 iterations.
+constexpr double kMaxPeriodsAway = 1e15;
+
 // Wraps q into [lo, hi) for a periodic axis. Far excursions (several periods) are reduced with
-// floor first; the final guard handles lo - tiny + L rounding up to hi.
-// A step so long that the reduction leaves q more than a few periods out (|q| / length beyond
-// 2^52: the position has no digits left inside the domain) makes q NaN, which the step's
-// finiteness check reports as a blow-up (never a loop of 10^16 iterations).
+// floor first; the final guards handle lo - tiny + L rounding up to hi.
 void wrap_periodic(double& q, double lo, double hi) {
   const double length = hi - lo;
+  if (!(std::abs(q - lo) < kMaxPeriodsAway * length)) {
+    q = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   if (q < lo - 4.0 * length || q >= hi + 4.0 * length) {
     q -= length * std::floor((q - lo) / length);
   }
@@ -46,6 +53,11 @@ void wrap_periodic(double& q, double lo, double hi) {
 int reflect_or_leave(double& q, int axis, double lo, double hi, FaceBoundary low,
                      FaceBoundary high) {
   const double length = hi - lo;
+  if (low == FaceBoundary::kReflecting && high == FaceBoundary::kReflecting &&
+      !(std::abs(q - lo) < kMaxPeriodsAway * length)) {
+    q = std::numeric_limits<double>::quiet_NaN();
+    return -1;
+  }
   if (low == FaceBoundary::kReflecting && high == FaceBoundary::kReflecting &&
       (q < lo - 4.0 * length || q > hi + 4.0 * length)) {
     double r = std::fmod(q - lo, 2.0 * length);

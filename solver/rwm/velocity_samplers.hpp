@@ -4,6 +4,7 @@
 // a small value type with an inline `sample`; random_walk_step dispatches on the variant once
 // per step and runs a kernel templated on the concrete sampler.
 #include <cmath>
+#include <cstdint>
 #include <variant>
 
 #include "solver/common/vec.hpp"
@@ -75,7 +76,9 @@ struct AxisStencil {
 inline AxisStencil axis_stencil(double p, double lo, double dx, int n, bool periodic) {
   const double g = (p - lo) / dx - 0.5;
   if (periodic) {
-    const double fl = std::floor(g);
+    // Clamped before the conversion (a NaN or a far point would make it undefined); points in
+    // the box have -1 < g < n. A NaN gives NaN weights, which the step reports.
+    const double fl = std::floor(g > -1.0 ? (g < n ? g : n) : -1.0);
     int i0 = static_cast<int>(fl);
     if (i0 < 0 || i0 >= n) i0 = ((i0 % n) + n) % n;
     const int i1 = (i0 + 1 == n) ? 0 : i0 + 1;
@@ -135,8 +138,11 @@ struct LatticeVelocityFieldT {
     const int last_pair = n >= 2 ? n - 2 : 0;
     for (int k = 0; k < m; ++k) {
       const double g = (q[k] - lo) * inv - 0.5;
-      // Periodic: floor by truncation (g > -1 for points in the box); wrap the seam.
-      const int fl = static_cast<int>(g + 1.0) - 1;
+      // Periodic: floor by truncation (g > -1 for points in the box); wrap the seam. g is
+      // clamped to [-1, n] first, so the conversion is defined for any q (NaN included: its
+      // weight stays NaN and the step reports it).
+      const double gp = g > -1.0 ? (g < n ? g : n) : -1.0;
+      const int fl = static_cast<int>(gp + 1.0) - 1;
       int p0 = fl < 0 ? fl + n : fl;
       p0 = p0 >= n ? p0 - n : p0;
       p0 = p0 < 0 ? 0 : (p0 > n - 1 ? n - 1 : p0);
@@ -162,16 +168,18 @@ struct LatticeVelocityFieldT {
     block_stencil(x, m, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0], ix0, ix1, fx);
     block_stencil(y, m, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1], iy0, iy1, fy);
     block_stencil(z, m, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2], iz0, iz1, fz);
-    const int nx = grid.n[0], nxy = grid.n[0] * grid.n[1];
+    // Node indices in 64 bits: lattices of up to 2^34 nodes are accepted, and i + nx j + nxy k
+    // overflows an int beyond 2^31 (tests/unit/rwm: test_velocity_sampler_indices).
+    const std::int64_t nx = grid.n[0], nxy = nx * grid.n[1];
     const T* const a = ux;
     const T* const b = uy;
     const T* const c = uz;
     const double s = to_si;
     for (int k = 0; k < m; ++k) {
-      const int r00 = iy0[k] * nx + iz0[k] * nxy, r10 = iy1[k] * nx + iz0[k] * nxy;
-      const int r01 = iy0[k] * nx + iz1[k] * nxy, r11 = iy1[k] * nx + iz1[k] * nxy;
-      const int n0 = ix0[k] + r00, n1 = ix1[k] + r00, n2 = ix0[k] + r10, n3 = ix1[k] + r10;
-      const int n4 = ix0[k] + r01, n5 = ix1[k] + r01, n6 = ix0[k] + r11, n7 = ix1[k] + r11;
+      const std::int64_t r00 = iy0[k] * nx + iz0[k] * nxy, r10 = iy1[k] * nx + iz0[k] * nxy;
+      const std::int64_t r01 = iy0[k] * nx + iz1[k] * nxy, r11 = iy1[k] * nx + iz1[k] * nxy;
+      const std::int64_t n0 = ix0[k] + r00, n1 = ix1[k] + r00, n2 = ix0[k] + r10, n3 = ix1[k] + r10;
+      const std::int64_t n4 = ix0[k] + r01, n5 = ix1[k] + r01, n6 = ix0[k] + r11, n7 = ix1[k] + r11;
       const double gx = 1.0 - fx[k], gy = 1.0 - fy[k], gz = 1.0 - fz[k];
       const double w00 = gy * gz, w10 = fy[k] * gz, w01 = gy * fz[k], w11 = fy[k] * fz[k];
       vx[k] = s * (w00 * (gx * a[n0] + fx[k] * a[n1]) + w10 * (gx * a[n2] + fx[k] * a[n3]) +

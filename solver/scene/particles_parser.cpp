@@ -365,7 +365,7 @@ BodiesConfig read_particles(const json& value, const DomainConfig& d, double flu
 void finish_dem(const json& numerics, Scene& scene) {
   BodiesConfig& p = scene.bodies;
   if (!p.enabled) {
-    for (const char* key : {"dem_dt", "dem_safety"})
+    for (const char* key : {"dem_dt", "dem_safety", "dem_max_failed_solves"})
       if (numerics.is_object() && numerics.contains(key))
         throw InputError(std::string("numerics.") + key, show(numerics.at(key)),
                          "no such key without a particles section (it sets the DEM)");
@@ -378,6 +378,14 @@ void finish_dem(const json& numerics, Scene& scene) {
   const json& n = numerics.is_object() ? numerics : empty;
   p.safety =
       n.contains("dem_safety") ? number_at(n.at("dem_safety"), "numerics.dem_safety", safety) : 0.2;
+  if (n.contains("dem_max_failed_solves")) {
+    const json& v = n.at("dem_max_failed_solves");
+    const double count =
+        number_at(v, "numerics.dem_max_failed_solves", Range::between(0, 1e15, ""));
+    if (std::floor(count) != count)
+      throw InputError("numerics.dem_max_failed_solves", show(v), "a whole number >= 0");
+    p.max_failed_solves = static_cast<long long>(count);
+  }
   const auto system = make_dem_system(scene);
   check_explicit_overlaps(*system, p, p.explicit_count);
   check_weight_against_stiffness(*system, p);

@@ -125,6 +125,9 @@ struct BodiesConfig {
   long long sub_steps = 1;            // numerics.dt / dem_dt
   double safety = 0.2;                // numerics.dem_safety
   double critical_dt = 0.0;           // critical DEM time step of the bodies [s]
+  // numerics.dem_max_failed_solves: contact solves that may fail over the run (each treated as
+  // no contact, counted in the summary) before the run stops with exit 3 naming the bodies.
+  long long max_failed_solves = 0;
   // With fluid.model = "lbm": the bodies' moving-wall rule (numerics.bounce_back; "linear" by
   // default: the paper's "ibb" is unstable at its own tau = 0.5006, docs/fluid_particle.md).
   coupling::BounceBack bounce_back = coupling::BounceBack::kLinear;

@@ -115,9 +115,10 @@ DomainConfig read_domain(const json& value) {
 // --- numerics and output --------------------------------------------------------------------
 
 NumericsConfig read_numerics(const json& value) {
-  JsonObject o(value, "numerics",
-               {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
-                "precision", "streaming", "mach_limit", "dem_dt", "dem_safety", "bounce_back"});
+  JsonObject o(
+      value, "numerics",
+      {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky", "precision",
+       "streaming", "mach_limit", "dem_dt", "dem_safety", "bounce_back", "dem_max_failed_solves"});
   NumericsConfig n;
   n.dt = o.number("dt", Range::positive("s"));
   if (o.has("end_time") == o.has("steps"))

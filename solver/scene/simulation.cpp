@@ -178,8 +178,27 @@ void Simulation::step_bodies() {
     body_totals_.approximate += st.approximate;
     body_totals_.failed += st.failed;
     body_totals_.max_overlap_ratio = std::max(body_totals_.max_overlap_ratio, st.max_overlap_ratio);
+    if (st.failed > 0 &&
+        body_totals_.failed > static_cast<std::size_t>(scene_.bodies.max_failed_solves))
+      throw_failed_solve(st);
   }
   body_totals_.dem_steps += n;
+  check_bodies(step_ + 1);  // every step: O(bodies)
+}
+
+void Simulation::throw_failed_solve(const dem::ContactStats& st) const {
+  const std::string where =
+      st.failed_j >= 0
+          ? "bodies " + std::to_string(st.failed_i) + " and " + std::to_string(st.failed_j)
+          : "body " + std::to_string(st.failed_i) + " and wall " + std::to_string(st.failed_wall);
+  throw NumericalError(step_ + 1, where,
+                       "a DEM contact solve failed (" + std::to_string(body_totals_.failed) +
+                           " over the run, numerics.dem_max_failed_solves = " +
+                           std::to_string(scene_.bodies.max_failed_solves) +
+                           "); its force would be dropped and the bodies could pass through "
+                           "each other",
+                       "check that the bodies do not start overlapping, lower numerics.dem_dt, "
+                       "or allow that many failures with numerics.dem_max_failed_solves");
 }
 
 // Re-classify the nodes the bodies swept, new links, refill uncovered nodes (Eqs. 26-27).
@@ -248,7 +267,7 @@ const std::vector<double>& Simulation::concentration() {
 
 void Simulation::check_state() const {
   check_solutes();
-  if (dem_) check_bodies();
+  if (dem_) check_bodies(step_);
 }
 
 void Simulation::check_solutes() const {
@@ -270,13 +289,21 @@ void Simulation::check_solutes() const {
                        "check the flow velocity and numerics.dt");
 }
 
-void Simulation::check_bodies() const {
+void Simulation::check_bodies(long long step) const {
   const dem::RigidBodies& b = dem_->bodies();
-  for (std::size_t i = 0; i < b.size(); ++i)
-    if (!b.position[i].allFinite() || !b.velocity[i].allFinite())
-      throw NumericalError(step_, "body " + std::to_string(i),
-                           "the position or velocity of a metaball body is not finite",
-                           "lower numerics.dem_dt or numerics.dem_safety, or the stiffness");
+  std::size_t bad = 0, first = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const bool finite = b.position[i].allFinite() && b.velocity[i].allFinite() &&
+                        b.angular_velocity[i].allFinite() && b.orientation[i].coeffs().allFinite();
+    if (!finite && bad++ == 0) first = i;
+  }
+  if (bad > 0)
+    throw NumericalError(static_cast<long>(step), "body " + std::to_string(first),
+                         std::to_string(bad) +
+                             " metaball bodies have a non-finite position, orientation or "
+                             "velocity (the first is body " +
+                             std::to_string(first) + ")",
+                         "lower numerics.dem_dt or numerics.dem_safety, or the stiffness");
 }
 
 }  // namespace rwmi::scene

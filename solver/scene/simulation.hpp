@@ -95,7 +95,8 @@ class Simulation {
   void setup_solute_bodies();
   void setup_fluid_bodies();
   void check_solutes() const;
-  void check_bodies() const;
+  void check_bodies(long long step) const;
+  [[noreturn]] void throw_failed_solve(const dem::ContactStats& st) const;
 
   Scene scene_;
   SoluteDomain domain_;

@@ -3,7 +3,7 @@
 if(NOT TARGET rwmi_imaging)
   return()
 endif()
-rwmi_add_test(imaging_test_mesh_io SOURCES test_mesh_io.cpp
+rwmi_add_test(imaging_test_mesh_io SOURCES test_mesh_io.cpp test_mesh_readers.cpp
   DEPS rwmi::imaging LABELS unit)
 rwmi_add_test(imaging_test_shape_features SOURCES test_shape_features.cpp
   DEPS rwmi::imaging LABELS quick)
