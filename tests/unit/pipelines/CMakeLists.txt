@@ -4,4 +4,11 @@ if(TARGET rwmi)
   target_compile_definitions(test_rwmi_cli PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
     RWMI_SCENES_DIR="${PROJECT_SOURCE_DIR}/pipelines/scenes")
   add_dependencies(test_rwmi_cli rwmi)
+  target_include_directories(test_rwmi_cli PRIVATE ${PROJECT_SOURCE_DIR})
+  # The bad-input reproducers of issue 16 (tests/data/bad_input).
+  rwmi_add_test(test_bad_input SOURCES test_bad_input.cpp LABELS unit)
+  target_compile_definitions(test_bad_input PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
+    RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_bad_input PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(test_bad_input rwmi)
 endif()

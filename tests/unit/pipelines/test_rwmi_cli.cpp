@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/unique_temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,9 +38,7 @@ Result rwmi(const std::string& arguments, const fs::path& cwd = fs::temp_directo
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rwmi_test_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = rwmi_testing::unique_temp_dir("rwmi_test_cli_" + name);
   return dir;
 }
 

@@ -16,9 +16,10 @@
 #include "solver/common/parallel.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/output_schedule.hpp"
-#include "solver/scene/scene_parser.hpp"
 #include "solver/scene/run.hpp"
+#include "solver/scene/scene_parser.hpp"
 #include "solver/scene/simulation.hpp"
+#include "tests/support/unique_temp_dir.hpp"
 
 using namespace rwmi;
 using namespace rwmi::scene;
@@ -136,8 +137,7 @@ TEST(Simulation, OpenFacesAreCountedInTheLedger) {
 }
 
 TEST(RunScene, WritesTheScheduledSeries) {
-  const fs::path dir = fs::temp_directory_path() / "rwmi_test_run_scene";
-  fs::remove_all(dir);
+  const fs::path dir = rwmi_testing::unique_temp_dir("rwmi_test_run_scene");
   RunOptions options;
   options.out_dir = dir;
   options.log = nullptr;
@@ -199,8 +199,7 @@ class RecordingObserver final : public Observer {
 }  // namespace
 
 TEST(RunScene, CallsObserversOnTheirStepsWithViewsOfTheSolver) {
-  const fs::path dir = fs::temp_directory_path() / "rwmi_test_run_observer";
-  fs::remove_all(dir);
+  const fs::path dir = rwmi_testing::unique_temp_dir("rwmi_test_run_observer");
   RunOptions options;
   options.out_dir = dir;
   options.log = nullptr;
@@ -217,7 +216,7 @@ TEST(RunScene, CallsObserversOnTheirStepsWithViewsOfTheSolver) {
 
 TEST(RunScene, TimesEachStageIntoOneTable) {
   RunOptions options;
-  options.out_dir = fs::temp_directory_path() / "rwmi_test_run_stages";
+  options.out_dir = rwmi_testing::unique_temp_dir("rwmi_test_run_stages");
   options.log = nullptr;
   RecordingObserver recorder(10);
   const RunSummary summary = run_scene(small_scene(), options, {&recorder});
@@ -239,7 +238,7 @@ TEST(RunScene, TimesEachStageIntoOneTable) {
 TEST(RunScene, LeavesTheThreadCountAsItFoundIt) {
   set_thread_count(3);
   RunOptions options;
-  options.out_dir = fs::temp_directory_path() / "rwmi_test_run_threads";
+  options.out_dir = rwmi_testing::unique_temp_dir("rwmi_test_run_threads");
   options.log = nullptr;
   options.threads = 1;
   const RunSummary summary = run_scene(small_scene(), options);

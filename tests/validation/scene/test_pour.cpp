@@ -20,6 +20,7 @@
 #include "solver/scene/run.hpp"
 #include "solver/scene/scene_parser.hpp"
 #include "solver/scene/simulation.hpp"
+#include "tests/support/unique_temp_dir.hpp"
 
 using namespace rwmi;
 using namespace rwmi::scene;
@@ -37,8 +38,7 @@ struct Pour {
 
 Pour run_pour(const std::vector<std::string>& overrides, const std::string& name) {
   Pour p;
-  p.dir = fs::temp_directory_path() / ("rwmi_pour_" + name);
-  fs::remove_all(p.dir);
+  p.dir = rwmi_testing::unique_temp_dir("rwmi_pour_" + name);
   std::vector<std::string> all = overrides;
   all.push_back("output.render=false");
   p.scene = load_scene_file(kSceneFile, all);
