@@ -20,9 +20,10 @@ std::filesystem::path unique_temporary_path(const std::filesystem::path& final_p
 int diagnose_write_failure(const std::filesystem::path& dir, int fallback) {
   const std::filesystem::path folder = dir.empty() ? std::filesystem::path(".") : dir;
   if (access(folder.c_str(), W_OK | X_OK) != 0) return errno;
+  if (fallback != 0) return fallback;  // what the failed call itself reported
   struct statvfs info {};
   if (statvfs(folder.c_str(), &info) == 0 && info.f_bavail == 0) return ENOSPC;
-  return fallback;
+  return 0;
 }
 
 }  // namespace rwmi

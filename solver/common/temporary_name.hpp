@@ -12,8 +12,8 @@ std::filesystem::path unique_temporary_path(const std::filesystem::path& final_p
                                             const std::string& suffix = "");
 
 // Why a write into folder `dir` failed, as an errno value: the folder cannot be written
-// (EACCES, EROFS, ENOENT, ...), the file system is full (ENOSPC) or, when neither shows,
-// `fallback` (the errno the writer left). For rwmi::OutputError.
+// (EACCES, ENOENT, ...), else `fallback` (the errno the failed call left, e.g. ENOSPC, EROFS)
+// when non-zero, else ENOSPC when the file system has no free block. For rwmi::OutputError.
 int diagnose_write_failure(const std::filesystem::path& dir, int fallback);
 
 }  // namespace rwmi

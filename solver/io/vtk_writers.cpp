@@ -8,6 +8,7 @@
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkObject.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -87,7 +88,14 @@ template <class Writer>
 void write_with(Writer* writer, const fs::path& path) {
   write_atomically(path, [&](const fs::path& temporary) {
     writer->SetFileName(temporary.c_str());
-    if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + path.string());
+    // VTK's own error log is silenced: a failure (disk full, folder gone) becomes one
+    // rwmi::OutputError from write_atomically, naming the file and the cause.
+    const int warnings = vtkObject::GetGlobalWarningDisplay();
+    vtkObject::GlobalWarningDisplayOff();
+    const int written = writer->Write();
+    vtkObject::SetGlobalWarningDisplay(warnings);
+    if (written != 1 || writer->GetErrorCode() != 0)
+      throw std::runtime_error("the VTK writer failed");
   });
 }
 

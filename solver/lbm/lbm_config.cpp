@@ -98,6 +98,34 @@ double LbmConfig::grid_reynolds() const {
   return expected_lattice_velocity() / lattice_viscosity();
 }
 
+namespace {
+
+// The changes that the stability table says would work: other operators stable at this tau
+// for u, and the largest dt / 2^k at which this operator is (u and tau - 1/2 both scale with
+// dt: u = U dt/dx, tau - 1/2 = 3 nu dt/dx^2).
+std::string stability_remedies(Collision collision, double dt, double u, double t) {
+  std::vector<std::string> remedies;
+  for (Collision c : {Collision::kBgk, Collision::kTrt, Collision::kRegularized})
+    if (c != collision && u <= stable_lattice_velocity(c, t))
+      remedies.push_back("numerics.collision = \"" + to_string(c) + "\"");
+  for (int k = 1; k <= 20; ++k) {
+    const double s = std::ldexp(1.0, -k);
+    if (u * s <= stable_lattice_velocity(collision, 0.5 + (t - 0.5) * s)) {
+      remedies.push_back("numerics.dt <= " + format_number(dt * s) + " s");
+      break;
+    }
+  }
+  if (remedies.empty())
+    return "no operator of the stability table is stable here: lower the velocity or raise "
+           "fluid.viscosity";
+  std::string text = "remedy: ";
+  for (std::size_t i = 0; i < remedies.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == remedies.size() ? " or " : ", ") + remedies[i];
+  return text;
+}
+
+}  // namespace
+
 void LbmConfig::validate() const {
   for (int a = 0; a < 3; ++a)
     if (cells[a] < 1 || cells[a] > 1 << 14)
@@ -164,9 +192,7 @@ void LbmConfig::validate() const {
         "numerics.collision", to_string(collision),
         "an operator stable at tau = " + format_number(t) + " for the expected lattice velocity " +
             format_number(u) + " (" + to_string(collision) + " is stable only up to about " +
-            format_number(u_stable) + "); remedy: numerics.collision = \"regularized\"" +
-            (collision == Collision::kRegularized ? std::string("") : std::string(" or \"trt\"")) +
-            ", a smaller numerics.dt, or numerics.smagorinsky > 0");
+            format_number(u_stable) + "); " + stability_remedies(collision, units.dt, u, t));
 }
 
 std::vector<std::string> LbmConfig::warnings() const {

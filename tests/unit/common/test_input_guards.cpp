@@ -145,9 +145,9 @@ TEST(OutputErrors, ExitCodeByCause) {
   const std::string m = rwmi::OutputError("out/c.vti", "x", ENOSPC).what();
   EXPECT_NE(m.find("out/c.vti"), std::string::npos);
   EXPECT_NE(m.find("intact"), std::string::npos);
-  // A folder this process cannot write is diagnosed as such (root may write anywhere; /proc
-  // refuses everyone).
-  EXPECT_NE(rwmi::diagnose_write_failure("/proc", 0), 0);
+  // A folder that is gone is diagnosed as such; otherwise the failed call's own errno counts.
+  EXPECT_EQ(rwmi::diagnose_write_failure("/nonexistent_rwmi_folder", ENOSPC), ENOENT);
+  EXPECT_EQ(rwmi::diagnose_write_failure(fs::temp_directory_path(), EROFS), EROFS);
 }
 
 #if defined(__SANITIZE_ADDRESS__)

@@ -11,16 +11,19 @@
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "solver/common/error.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/csv_series.hpp"
 #include "solver/io/pvd_collection.hpp"
 #include "solver/io/vtk_writers.hpp"
+#include "tests/support/unique_temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace rwmi::io;
@@ -28,10 +31,7 @@ using namespace rwmi::io;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rwmi_test_io_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return rwmi_testing::unique_temp_dir("rwmi_test_io_" + name);
 }
 
 std::string read_all(const fs::path& path) {
@@ -267,4 +267,44 @@ TEST(CsvSeries, NumbersRoundTrip) {
     EXPECT_EQ(std::strtod(csv_number(x).c_str(), nullptr), x) << csv_number(x);
   EXPECT_EQ(csv_number(0.1), "0.1");
   EXPECT_EQ(csv_number(5.0), "5");
+}
+
+// A write that fails for lack of space (a real ENOSPC from /dev/full) or because the folder
+// cannot be written is one OutputError naming the file and the cause, with the exit code of
+// its cause (2: folder not writable, 1: disk full); the previous file stays and no temporary
+// is left behind.
+TEST(AtomicFile, FullDiskAndUnwritableFolderAreClearErrors) {
+  const fs::path dir = fresh_dir("full_disk");
+  const fs::path target = dir / "concentration.pvd";
+  write_text_atomically(target, "complete");
+  try {
+    write_atomically(target, [](const fs::path& tmp) {
+      std::ofstream(tmp) << "half";
+      std::FILE* full = std::fopen("/dev/full", "w");
+      ASSERT_NE(full, nullptr);
+      std::fputs("data", full);
+      const bool failed = std::fflush(full) != 0;  // ENOSPC, as on a full disk
+      std::fclose(full);
+      if (failed) throw std::runtime_error("short write");
+    });
+    ADD_FAILURE() << "the failed write was not reported";
+  } catch (const rwmi::OutputError& e) {
+    EXPECT_EQ(e.exit_code(), rwmi::kExitInternal);
+    const std::string m = e.what();
+    EXPECT_NE(m.find(target.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("No space left on device"), std::string::npos) << m;
+  }
+  EXPECT_EQ(read_all(target), "complete");
+  EXPECT_FALSE(has_temporary(dir));
+  // A folder that disappeared during the run, and one nobody may write.
+  fs::remove_all(dir);
+  for (const fs::path& bad : {dir / "series.pvd", fs::path("/proc/rwmi_test.pvd")}) {
+    try {
+      write_text_atomically(bad, "x");
+      ADD_FAILURE() << bad;
+    } catch (const rwmi::OutputError& e) {
+      EXPECT_EQ(e.exit_code(), rwmi::kExitInput) << e.what();
+      EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
+  }
 }

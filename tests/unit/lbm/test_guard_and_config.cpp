@@ -110,7 +110,22 @@ TEST(Config, PaperSettingsNeedAStableOperator) {
     EXPECT_NE(std::string(e.what()).find("regularized"), std::string::npos);
   }
   c.collision = Collision::kTrt;
-  EXPECT_THROW(c.validate(), InputError);
+  try {
+    c.validate();
+    FAIL() << "TRT accepted at tau = 0.5006";
+  } catch (const InputError& e) {
+    // The remedy names only what the stability table says works: not "trt" itself, not BGK
+    // (also unstable here), and a dt that the table accepts for TRT.
+    const std::string m = e.what();
+    EXPECT_NE(m.find("numerics.collision = \"regularized\""), std::string::npos) << m;
+    EXPECT_EQ(m.find("numerics.collision = \"trt\""), std::string::npos) << m;
+    EXPECT_EQ(m.find("numerics.collision = \"bgk\""), std::string::npos) << m;
+    const auto at = m.find("numerics.dt <= ");
+    ASSERT_NE(at, std::string::npos) << m;
+    LbmConfig smaller = c;
+    smaller.units = Units{1e-3, std::stod(m.substr(at + 15)), 1000.0};
+    EXPECT_NO_THROW(smaller.validate()) << m;
+  }
   c.collision = Collision::kRegularized;
   EXPECT_NO_THROW(c.validate());
   EXPECT_NE(c.describe().find("tau = 0.5006"), std::string::npos) << c.describe();

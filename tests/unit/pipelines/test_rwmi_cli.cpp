@@ -6,8 +6,10 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tests/support/unique_temp_dir.hpp"
@@ -314,4 +316,57 @@ TEST(RwmiCli, CheckRefusesBodiesFasterThanTheStableLatticeVelocity) {
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_TRUE(has(ok.output, "body speed: shape ball, material glass")) << ok.output;
   EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+// An output folder that exists but takes no files is refused before the run (exit 2, nothing
+// written); one that cannot be created likewise.
+TEST(RwmiCli, UnwritableOutputFolderIsRefusedBeforeTheRun) {
+  const fs::path dir = fresh_dir("unwritable");
+  write_scene(dir, kSmallScene);
+  for (const char* out : {"/proc", "/proc/rwmi_no_such_folder"}) {
+    const Result r = rwmi(std::string("run scene.json -q --out ") + out, dir);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(has(r.output, "output.dir")) << r.output;
+  }
+}
+
+// A disk that fills during the run (a 48 KiB tmpfs; skipped where mounting is not allowed):
+// exit 1 with one message naming the file and the cause; every file under its final name is
+// complete, every .pvd lists only files that exist, and no temporary file is left.
+TEST(RwmiCli, FullDiskDuringRunKeepsEarlierFilesIntact) {
+  const fs::path dir = fresh_dir("full_disk");
+  const fs::path mnt = dir / "small_disk";
+  fs::create_directories(mnt);
+  if (std::system(
+          ("mount -t tmpfs -o size=48k tmpfs '" + mnt.string() + "' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root); AtomicFile.FullDisk* covers it";
+  std::string scene = kSmallScene;
+  scene.replace(scene.find("\"every_steps\": 5"), 16, "\"every_steps\": 1");
+  scene.replace(scene.find("\"steps\": 10"), 11, "\"steps\": 400");
+  write_scene(dir, scene);
+  const Result r = rwmi("run scene.json -q --out '" + mnt.string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has(r.output, "No space left on device")) << r.output;
+  EXPECT_TRUE(has(r.output, "intact")) << r.output;
+  EXPECT_LT(r.output.size(), 2000u);
+  std::size_t listed = 0;
+  for (const auto& entry : fs::directory_iterator(mnt)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "temporary left: " << name;
+    if (entry.path().extension() != ".pvd") continue;
+    std::ifstream in(entry.path());
+    const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(has(xml, "</VTKFile>")) << name;
+    for (std::size_t at = xml.find("file=\""); at != std::string::npos;
+         at = xml.find("file=\"", at + 1)) {
+      const std::string file = xml.substr(at + 6, xml.find('"', at + 6) - at - 6);
+      std::ifstream data(mnt / file, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(data)),
+                              std::istreambuf_iterator<char>());
+      EXPECT_NE(bytes.rfind("</VTKFile>"), std::string::npos) << file << " is incomplete";
+      ++listed;
+    }
+  }
+  EXPECT_GT(listed, 0u) << "the disk filled before the first output";
+  std::system(("umount '" + mnt.string() + "'").c_str());
 }
