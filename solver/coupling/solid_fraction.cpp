@@ -34,8 +34,14 @@ double distance2_to_cell(const Vec3& c, const Vec3& lo, double dx) {
 // Unwrapped cell index range [lo, hi] along `axis` that the interval [c - r, c + r] covers;
 // clamped to the lattice on a non-periodic axis (empty when lo > hi).
 void cell_range(const NodeGrid& grid, int axis, double c, double r, long& lo, long& hi) {
-  lo = static_cast<long>(std::floor((c - r - grid.lo[axis]) / grid.dx));
-  hi = static_cast<long>(std::floor((c + r - grid.lo[axis]) / grid.dx));
+  // Clamped in floating point first: the conversion is undefined beyond a long (or for NaN).
+  const auto cell = [&](double x) {
+    const double g = std::floor((x - grid.lo[axis]) / grid.dx);
+    return g > -4e18 ? (g < 4e18 ? static_cast<long>(g) : 4000000000000000000L)
+                     : -4000000000000000000L;
+  };
+  lo = cell(c - r);
+  hi = cell(c + r);
   if (!grid.periodic[axis]) {
     lo = std::max(lo, 0L);
     hi = std::min(hi, static_cast<long>(grid.n[axis]) - 1);

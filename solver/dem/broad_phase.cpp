@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/common/checked_cast.hpp"
 #include "solver/dem/loops.hpp"
 
 namespace rwmi::dem {
@@ -30,15 +31,12 @@ Vec3 Domain::minimum_image_shift(const Vec3& xi, const Vec3& xj) const {
 
 namespace {
 
+// Wrapped (periodic) or clamped in floating point before the conversion, which is undefined
+// for NaN and for values beyond an int.
 int cell_coordinate(double x, double lo, double width, int n, bool periodic) {
-  int c = static_cast<int>(std::floor((x - lo) / width));
-  if (periodic) {
-    c %= n;
-    if (c < 0) c += n;
-  } else {
-    c = std::clamp(c, 0, n - 1);
-  }
-  return c;
+  const double g = std::floor((x - lo) / width);
+  if (periodic && !(g >= 0.0 && g < n)) return clamped_cell(g - n * std::floor(g / n), n);
+  return clamped_cell(g, n);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/common/checked_cast.hpp"
 #include "solver/rwm/velocity_samplers.hpp"
 
 namespace rwmi {
@@ -12,16 +13,12 @@ namespace {
 // axes, clamped to [0, n-1] otherwise.
 int nearest_node(double q, double lo, double dx, int n, bool periodic) {
   const double g = std::floor((q - lo) / dx);
-  if (periodic) {
-    if (!(g >= 0.0 && g < n)) {
-      const double w = g - n * std::floor(g / n);
-      return std::clamp(static_cast<int>(w), 0, n - 1);
-    }
-    return static_cast<int>(g);
+  if (periodic && !(g >= 0.0 && g < n)) {
+    // The wrapped value is clamped before the conversion (rounding at huge g, or a NaN,
+    // would make static_cast<int> undefined).
+    return clamped_cell(g - n * std::floor(g / n), n);
   }
-  if (!(g > 0.0)) return 0;
-  if (g >= n - 1) return n - 1;
-  return static_cast<int>(g);
+  return clamped_cell(g, n);
 }
 
 }  // namespace
