@@ -242,7 +242,7 @@ void step_chunk(SoluteParticles& p, const Sampler& sampler, const SoluteDomain& 
 void finish_step(SoluteParticles& p, const LeftCounts& left, SoluteLedger& ledger,
                  std::uint64_t step) {
   if (const std::uint64_t bad = left.nonfinite.load())
-    throw NumericalError(static_cast<long>(step),
+    throw NumericalError(static_cast<long>(step) + 1,  // the step being taken, from 1
                          "solute particle id " + std::to_string(left.first_nonfinite_id.load()),
                          std::to_string(bad) +
                              " solute particle position(s) became non-finite or moved too far "

@@ -28,6 +28,9 @@ struct RandomWalkParams {
 // (ledger.left up, ledger.present down). When particles.tracks_previous(), the
 // pre-move positions are left in particles.{x,y,z}_prev (the coupling hook). Counter values
 // with bit 63 set are reserved for other rwm draws (sources), so steps must be < 2^63.
+// Throws NumericalError (step + 1, the smallest offending particle id) when a new position is
+// not finite or too far out to place in the domain (> 1e15 domain lengths); nothing is removed
+// then, and a NaN position is never taken for a removal mark.
 void random_walk_step(SoluteParticles& particles, const VelocitySampler& sampler,
                       const SoluteDomain& domain, const RandomWalkParams& params,
                       std::uint64_t step, SoluteLedger& ledger);

@@ -283,7 +283,7 @@ void check_explicit_overlaps(const dem::DemSystem& system, const BodiesConfig& p
 // oscillation); beyond half the dilation radius R_s the spring cannot hold the body and it
 // passes through walls and other bodies.
 void check_weight_against_stiffness(const dem::DemSystem& system, const BodiesConfig& p) {
-  const double accel = p.forces.gravity.norm() + std::abs(p.forces.oscillation.amplitude);
+  const double accel = p.forces.gravity.stableNorm() + std::abs(p.forces.oscillation.amplitude);
   if (!(accel > 0.0)) return;
   const dem::RigidBodies& b = system.bodies();
   for (std::size_t i = 0; i < b.size(); ++i) {

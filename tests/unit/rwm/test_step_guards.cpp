@@ -42,7 +42,7 @@ TEST(StepGuards, NonFinitePositionIsReportedNotRemoved) {
         random_walk_step(p, flow, d, params, 4, ledger);
       ADD_FAILURE() << "a NaN position passed the step";
     } catch (const NumericalError& e) {
-      EXPECT_EQ(e.step(), 4);
+      EXPECT_EQ(e.step(), 5);  // step 4 keys the random numbers of the 5th step
       EXPECT_NE(std::string(e.what()).find("solute particle id 7"), std::string::npos) << e.what();
     }
     // Before the guard, the NaN particle was deleted along with the one that left, with no
