@@ -75,7 +75,7 @@ TEST(Config, ValidationNamesTheKey) {
   c.units.rho = 0;
   EXPECT_EQ(key_of(c), "fluid.density");
   c = small_box(Streaming::kFast);
-  c.faces[2].kind = BoundaryKind::kNoSlip;             // y_min wall, y_max periodic
+  c.faces[2].kind = BoundaryKind::kNoSlip;              // y_min wall, y_max periodic
   EXPECT_EQ(key_of(c), "fluid.boundaries.y_min.kind");  // must match periodic y_max
   c = small_box(Streaming::kFast);
   c.faces[4].kind = c.faces[5].kind = BoundaryKind::kMovingWall;
