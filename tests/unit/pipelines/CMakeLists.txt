@@ -9,6 +9,9 @@ if(TARGET rwmi)
   rwmi_add_test(test_bad_input SOURCES test_bad_input.cpp LABELS unit)
   target_compile_definitions(test_bad_input PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
     RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(RWMI_SANITIZE)  # the rwmi it runs is an AddressSanitizer build
+    target_compile_definitions(test_bad_input PRIVATE RWMI_ASAN=1)
+  endif()
   target_include_directories(test_bad_input PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(test_bad_input rwmi)
 endif()

@@ -64,10 +64,20 @@ struct Outcome {
   std::string message;
 };
 
+// The 4 GB address-space limit of replay.sh; an AddressSanitizer build cannot start under one
+// (its shadow memory reserves terabytes), so there the memory checks see MemAvailable instead.
+// RWMI_ASAN is defined by tests/unit/pipelines/CMakeLists.txt with -DRWMI_SANITIZE=ON.
+#ifdef RWMI_ASAN
+constexpr const char* kMemoryLimit = "";
+#else
+constexpr const char* kMemoryLimit = "ulimit -v 4000000; ";
+#endif
+
 // Runs `command` with stderr captured (stdout discarded), as replay.sh does.
 Outcome run_limited(const std::string& command, const fs::path& message_file) {
-  const std::string shell = "cd '" RWMI_SOURCE_DIR "' && (ulimit -v 4000000; timeout 20 " +
-                            command + ") 2>'" + message_file.string() + "' >/dev/null";
+  const std::string shell = "cd '" RWMI_SOURCE_DIR "' && (" + std::string(kMemoryLimit) +
+                            "timeout 20 " + command + ") 2>'" + message_file.string() +
+                            "' >/dev/null";
   const fs::path script = message_file.string() + ".sh";
   std::ofstream(script) << shell << "\n";
   const int status = std::system(("bash '" + script.string() + "'").c_str());
