@@ -118,12 +118,16 @@ struct BodiesConfig {
   std::vector<std::string> material_names;
   std::vector<dem::Material> materials;
   std::vector<BodyConfig> initial;    // explicit bodies, then the fills, in file order
+  std::size_t explicit_count = 0;     // the first explicit_count of initial are particles.bodies
   dem::BodyForces forces;             // gravity, buoyancy (fluid.density), Eq. 37 oscillation
   std::vector<dem::PlaneWall> walls;  // particles.walls plus every non-periodic domain face
   double dem_dt = 0.0;                // DEM sub-step [s] (numerics.dem_dt)
   long long sub_steps = 1;            // numerics.dt / dem_dt
   double safety = 0.2;                // numerics.dem_safety
   double critical_dt = 0.0;           // critical DEM time step of the bodies [s]
+  // numerics.dem_max_failed_solves: contact solves that may fail over the run (each treated as
+  // no contact, counted in the summary) before the run stops with exit 3 naming the bodies.
+  long long max_failed_solves = 0;
   // With fluid.model = "lbm": the bodies' moving-wall rule (numerics.bounce_back; "linear" by
   // default: the paper's "ibb" is unstable at its own tau = 0.5006, docs/fluid_particle.md).
   coupling::BounceBack bounce_back = coupling::BounceBack::kLinear;
