@@ -9,12 +9,20 @@
 namespace rwmi::coupling {
 namespace {
 
+// v (an integer-valued double) as an int clamped to [lo, hi]; NaN gives lo. Beyond +-2n a node
+// range is the whole axis or clamped anyway, so the clamp changes no result, it only keeps the
+// conversion defined for any body position.
+int bounded_index(double v, int lo, int hi) {
+  if (!(v >= lo)) return lo;
+  return v > hi ? hi : static_cast<int>(v);
+}
+
 // The index range [lo, hi] of the node centres origin + (i + 1/2) dx within [a, b] on one axis,
 // widened by one node; clamped to the lattice on a non-periodic axis, the whole axis when a
 // periodic range would wrap onto itself.
 std::pair<int, int> node_range(double a, double b, double origin, double dx, int n, bool periodic) {
-  int lo = static_cast<int>(std::floor((a - origin) / dx - 0.5)) - 1;
-  int hi = static_cast<int>(std::ceil((b - origin) / dx - 0.5)) + 1;
+  int lo = bounded_index(std::floor((a - origin) / dx - 0.5), -2 * n, 2 * n) - 1;
+  int hi = bounded_index(std::ceil((b - origin) / dx - 0.5), -2 * n, 2 * n) + 1;
   if (!periodic || hi - lo + 1 >= n) {
     if (periodic) return {0, n - 1};
     lo = std::max(lo, 0);
@@ -110,10 +118,10 @@ std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinem
         x1 = std::max(x1, spheres[c].x() + std::sqrt(h2));
       }
       if (x0 > x1) continue;
-      const int i0 = std::max(range[0].first,
-                              static_cast<int>(std::floor((x0 - params_.origin.x()) / dx_ - 0.5)));
-      const int i1 = std::min(range[0].second,
-                              static_cast<int>(std::ceil((x1 - params_.origin.x()) / dx_ - 0.5)));
+      const int i0 = bounded_index(std::floor((x0 - params_.origin.x()) / dx_ - 0.5),
+                                   range[0].first, range[0].second + 1);
+      const int i1 = bounded_index(std::ceil((x1 - params_.origin.x()) / dx_ - 0.5),
+                                   range[0].first - 1, range[0].second);
       const index_t row = nx * (wrap_index(j, cells_[1]) + ny * wrap_index(k, cells_[2]));
       for (int i = i0; i <= i1; ++i) {
         const Vec3 x = params_.origin + dx_ * Vec3(i + 0.5, j + 0.5, k + 0.5);

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "solver/common/checked_cast.hpp"
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/rng.hpp"
@@ -30,6 +31,13 @@ double SoluteBodyStats::mean_bisections() const {
 }
 
 namespace {
+
+// Cells of a cell list along an axis of extent v cells: ceil(v), at least 1, at most 2^22
+// (defined for NaN and huge extents: 1 and 2^22).
+int cells_along(double v) {
+  if (!(v >= 1.0)) return 1;
+  return v < double(1 << 22) ? static_cast<int>(std::ceil(v)) : (1 << 22);
+}
 
 // One body at one instant: world -> body frame as x_b = R^T (x - position).
 struct BodyFrame {
@@ -99,7 +107,7 @@ inline double unwrap_axis(double p, double f, double length, double half) {
 }
 
 // Lower cell index of a coordinate l already known to lie in [0, dims): NaN-safe clamp.
-inline int clamped_cell(double l, double last) {
+inline int clamped_to_last(double l, double last) {
   const double c = l > 0.0 ? l : 0.0;
   return static_cast<int>(c < last ? c : last);
 }
@@ -218,16 +226,14 @@ void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
   while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 21)) cell *= 2;
   origin_ = lo;
   inv_cell_ = 1.0 / cell;
-  for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
+  for (int a = 0; a < 3; ++a) dims_[a] = cells_along(extent[a] / cell);
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   start_.assign(cells + 1, 0);
   auto for_cells = [&](std::size_t b, auto&& visit) {
     int c0[3], c1[3];
     for (int a = 0; a < 3; ++a) {
-      c0[a] = std::clamp(static_cast<int>((centre[b][a] - radius[b] - lo[a]) * inv_cell_), 0,
-                         dims_[a] - 1);
-      c1[a] = std::clamp(static_cast<int>((centre[b][a] + radius[b] - lo[a]) * inv_cell_), 0,
-                         dims_[a] - 1);
+      c0[a] = clamped_cell((centre[b][a] - radius[b] - lo[a]) * inv_cell_, dims_[a]);
+      c1[a] = clamped_cell((centre[b][a] + radius[b] - lo[a]) * inv_cell_, dims_[a]);
     }
     for (int k = c0[2]; k <= c1[2]; ++k)
       for (int j = c0[1]; j <= c1[1]; ++j)
@@ -260,7 +266,7 @@ void SoluteBodyInteraction::StepBodies::build_near_grid(const std::vector<Vec3>&
   std::size_t cells = 1;
   for (int a = 0; a < 3; ++a) {
     near_.origin[a] = lo[a];
-    near_.dims[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
+    near_.dims[a] = cells_along(extent[a] / cell);
     near_.last_cell[a] = near_.dims[a] - 1;
     cells *= static_cast<std::size_t>(near_.dims[a]);
   }
@@ -311,7 +317,8 @@ struct SoluteBodyInteraction::ParticleScratch {
   SoluteBodyStats stats;
   std::vector<std::uint32_t> candidates, inside;
   std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
-  std::int64_t failed = -1;  // first particle index whose bisection failed
+  std::int64_t failed = -1;      // first particle index whose bisection failed
+  std::int64_t non_finite = -1;  // first particle index the treatment left at a non-finite point
 };
 
 SoluteBodyInteraction::SoluteBodyInteraction(const std::vector<Metaball>& shapes,
@@ -438,6 +445,10 @@ bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i
     }
   }
   settle_outside(bodies, end, work);
+  if (!end.allFinite()) {  // reported at this step, not by the next step's walk
+    if (work.non_finite < 0) work.non_finite = static_cast<std::int64_t>(i);
+    return false;
+  }
   p.x[i] = end.x();
   p.y[i] = end.y();
   p.z[i] = end.z();
@@ -483,9 +494,9 @@ std::int32_t near_occupied(const NearGrid& g, double x, double y, double z) {
                lz = (z - g.origin[2]) * g.inv_cell;
   const std::int32_t in_grid = (lx >= 0.0) & (lx < g.dims[0]) & (ly >= 0.0) & (ly < g.dims[1]) &
                                (lz >= 0.0) & (lz < g.dims[2]);
-  const std::int32_t cell =
-      clamped_cell(lx, g.last_cell[0]) +
-      g.dims[0] * (clamped_cell(ly, g.last_cell[1]) + g.dims[1] * clamped_cell(lz, g.last_cell[2]));
+  const std::int32_t cell = clamped_to_last(lx, g.last_cell[0]) +
+                            g.dims[0] * (clamped_to_last(ly, g.last_cell[1]) +
+                                         g.dims[1] * clamped_to_last(lz, g.last_cell[2]));
   return in_grid & static_cast<std::int32_t>(g.occupied[cell >> 5] >> (cell & 31));
 }
 
@@ -531,7 +542,7 @@ SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const B
     throw std::logic_error("SoluteBodyInteraction::apply needs particles.track_previous(true)");
   const StepBodies bodies(shapes_, before, after);
   std::mutex merge;
-  std::int64_t failed = -1;
+  std::int64_t failed = -1, non_finite = -1;
   std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
   for_each_chunk(static_cast<index_t>(particles.size()), [&](index_t begin, index_t end) {
     ParticleScratch work;
@@ -550,7 +561,15 @@ SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const B
     total.add(work.stats);
     for (int f = 0; f < 6; ++f) left[f] += work.left[f];
     if (work.failed >= 0 && (failed < 0 || work.failed < failed)) failed = work.failed;
+    if (work.non_finite >= 0 && (non_finite < 0 || work.non_finite < non_finite))
+      non_finite = work.non_finite;
   });
+  if (non_finite >= 0)
+    throw NumericalError(static_cast<long>(step),
+                         "solute particle id " + std::to_string(particles.id[non_finite]),
+                         "non-finite position after the solute-body interaction (a body's pose or "
+                         "the flow is not finite)",
+                         "lower numerics.dt, or check the particles' and the fluid's state");
   if (failed >= 0)
     throw NumericalError(static_cast<long>(step),
                          "solute particle id " + std::to_string(particles.id[failed]),

@@ -38,10 +38,10 @@ float NodeField::value(int component, index_t node) const {
 }
 
 NodeField NodeField::scalar(std::string name, std::string unit, const std::vector<double>& v) {
-  return NodeField{std::move(name), std::move(unit), {v.data()}, {}};
+  return NodeField{std::move(name), std::move(unit), {v.data()}, {}, {}};
 }
 NodeField NodeField::scalar(std::string name, std::string unit, const std::vector<float>& v) {
-  return NodeField{std::move(name), std::move(unit), {}, {v.data()}};
+  return NodeField{std::move(name), std::move(unit), {}, {v.data()}, {}};
 }
 NodeField NodeField::scalar(std::string name, std::string unit,
                             const std::vector<std::int32_t>& v) {
@@ -49,11 +49,11 @@ NodeField NodeField::scalar(std::string name, std::string unit,
 }
 NodeField NodeField::vector3(std::string name, std::string unit, const std::vector<double>& x,
                              const std::vector<double>& y, const std::vector<double>& z) {
-  return NodeField{std::move(name), std::move(unit), {x.data(), y.data(), z.data()}, {}};
+  return NodeField{std::move(name), std::move(unit), {x.data(), y.data(), z.data()}, {}, {}};
 }
 NodeField NodeField::vector3(std::string name, std::string unit, const std::vector<float>& x,
                              const std::vector<float>& y, const std::vector<float>& z) {
-  return NodeField{std::move(name), std::move(unit), {}, {x.data(), y.data(), z.data()}};
+  return NodeField{std::move(name), std::move(unit), {}, {x.data(), y.data(), z.data()}, {}};
 }
 
 namespace {
