@@ -6,10 +6,10 @@
 #include <mutex>
 #include <string>
 
-#include "solver/common/checked_cast.hpp"
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/rng.hpp"
+#include "solver/coupling/solute_step_bodies.hpp"
 #include "solver/rwm/random_walk.hpp"
 
 namespace rwmi::coupling {
@@ -29,29 +29,7 @@ void SoluteBodyStats::add(const SoluteBodyStats& o) {
 double SoluteBodyStats::mean_bisections() const {
   return outside_inside ? static_cast<double>(bisection_iterations) / outside_inside : 0.0;
 }
-
 namespace {
-
-// Cells of a cell list along an axis of extent v cells: ceil(v), at least 1, at most 2^22
-// (defined for NaN and huge extents: 1 and 2^22).
-int cells_along(double v) {
-  if (!(v >= 1.0)) return 1;
-  return v < double(1 << 22) ? static_cast<int>(std::ceil(v)) : (1 << 22);
-}
-
-// One body at one instant: world -> body frame as x_b = R^T (x - position).
-struct BodyFrame {
-  Mat3 to_body;  // R^T
-  Vec3 position;
-  Mat3 to_world;  // R
-  Vec3 body(const Vec3& x) const { return to_body * (x - position); }
-  Vec3 world(const Vec3& b) const { return position + to_world * b; }
-};
-
-BodyFrame frame_of(const Pose& pose) {
-  const Mat3 r = pose.rotation();
-  return {r.transpose(), pose.position, r};
-}
 
 // Distance from point c to the segment a -> b.
 double segment_distance(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -85,21 +63,6 @@ SurfaceProjection surface_point(const Metaball& m, const Vec3& x) {
   s.converged = cross.found;
   return s;
 }
-
-// The first pass's uniform grid over the bodies' covering spheres (finer than the cell list).
-struct NearGrid {
-  double origin[3] = {0.0, 0.0, 0.0};
-  double last_cell[3] = {0.0, 0.0, 0.0};  // dims - 1
-  int dims[3] = {1, 1, 1};
-  double inv_cell = 1.0;
-  const std::uint32_t* occupied = nullptr;  // bit c set where cell c meets a covering sphere
-};
-
-// The first pass's grid is this many times finer than the cell list; covering spheres grown by
-// this relative margin there.
-constexpr double kNearRefinement = 4.0;
-constexpr double kNearMargin = 1e-3;
-
 // Periodic images as unwrapped_end does it (half = +inf on a non-periodic axis: no change).
 inline double unwrap_axis(double p, double f, double length, double half) {
   f = f - p > half ? f - length : f;
@@ -111,188 +74,7 @@ inline int clamped_to_last(double l, double last) {
   const double c = l > 0.0 ? l : 0.0;
   return static_cast<int>(c < last ? c : last);
 }
-
 }  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// The bodies of one step: frames at t and t + dt and a uniform cell list of bounding spheres
-// that cover both poses (centre halfway, radius R + half the displacement).
-
-class SoluteBodyInteraction::StepBodies {
- public:
-  StepBodies(const std::vector<Metaball>& shapes, const BodyPoses& before, const BodyPoses& after)
-      : shapes_(shapes) {
-    const std::size_t n = after.size();
-    before_.reserve(n);
-    after_.reserve(n);
-    shape_.reserve(n);
-    for (std::size_t b = 0; b < n; ++b) {
-      before_.push_back(frame_of(before.pose[b]));
-      after_.push_back(frame_of(after.pose[b]));
-      shape_.push_back(&shapes.at(static_cast<std::size_t>(after.shape[b])));
-      moved_.push_back(before.pose[b].position != after.pose[b].position ||
-                       before.pose[b].orientation.coeffs() != after.pose[b].orientation.coeffs());
-    }
-    build_cells(before, after);
-  }
-
-  std::size_t size() const { return shape_.size(); }
-  const Metaball& shape(std::size_t b) const { return *shape_[b]; }
-  const BodyFrame& before(std::size_t b) const { return before_[b]; }
-  const BodyFrame& after(std::size_t b) const { return after_[b]; }
-  bool moved(std::size_t b) const { return moved_[b] != 0; }
-  // Whether world point x lies outside body b's covering sphere grown by kNearMargin: then
-  // outside its bounding sphere at t and at t + dt, where f < 1.
-  bool far_from(std::size_t b, const Vec3& x) const {
-    return (x - cover_centre_[b]).squaredNorm() > cover_radius2_[b];
-  }
-
-  // The fine occupancy grid of the first pass (collect_near).
-  NearGrid near_grid() const {
-    NearGrid g = near_;
-    g.occupied = near_occupied_.data();
-    return g;
-  }
-
-  // Body indices (ascending, unique) whose covering sphere may meet the box [lo, hi]: a view
-  // into the cell list when the box lies in one cell (the common case), else collected in `out`.
-  BodySpan candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-    if (size() == 0) return {};
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      const double l = (lo[a] - origin_[a]) * inv_cell_, h = (hi[a] - origin_[a]) * inv_cell_;
-      if (!(h >= 0.0) || !(l < dims_[a])) return {};  // outside the grid (or NaN)
-      c0[a] = l > 0.0 ? static_cast<int>(l) : 0;      // l < dims_ here: no overflow
-      c1[a] = h < dims_[a] - 1 ? static_cast<int>(h) : dims_[a] - 1;
-    }
-    auto cell = [&](int i, int j, int k) {
-      return i + static_cast<std::size_t>(dims_[0]) * (j + static_cast<std::size_t>(dims_[1]) * k);
-    };
-    if (c0[0] == c1[0] && c0[1] == c1[1] && c0[2] == c1[2]) {
-      const std::size_t c = cell(c0[0], c0[1], c0[2]);
-      return {items_.data() + start_[c], items_.data() + start_[c + 1]};
-    }
-    out.clear();
-    for (int k = c0[2]; k <= c1[2]; ++k)
-      for (int j = c0[1]; j <= c1[1]; ++j)
-        for (int i = c0[0]; i <= c1[0]; ++i) {
-          const std::size_t c = cell(i, j, k);
-          out.insert(out.end(), items_.begin() + start_[c], items_.begin() + start_[c + 1]);
-        }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return {out.data(), out.data() + out.size()};
-  }
-
- private:
-  void build_cells(const BodyPoses& before, const BodyPoses& after);
-  void build_near_grid(const std::vector<Vec3>& centre, const std::vector<double>& radius,
-                       const Vec3& lo, const Vec3& hi, double cell);
-
-  const std::vector<Metaball>& shapes_;
-  std::vector<BodyFrame> before_, after_;
-  std::vector<const Metaball*> shape_;
-  std::vector<std::uint8_t> moved_;
-  std::vector<Vec3> cover_centre_;     // covering sphere of both poses
-  std::vector<double> cover_radius2_;  // its radius grown by kNearMargin, squared
-  Vec3 origin_ = Vec3::Zero();
-  double inv_cell_ = 1.0;
-  int dims_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> start_, items_;  // CSR: cell c holds items_[start_[c], start_[c+1])
-  NearGrid near_;                             // occupied: near_occupied_
-  std::vector<std::uint32_t> near_occupied_;  // bit c: fine cell c meets a covering sphere
-};
-
-void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
-                                                    const BodyPoses& after) {
-  const std::size_t n = size();
-  std::vector<Vec3> centre(n);
-  std::vector<double> radius(n);
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  double cell = 0.0;
-  for (std::size_t b = 0; b < n; ++b) {
-    const Vec3 c0 = before.pose[b].to_world(shape(b).bounding_centre());
-    const Vec3 c1 = after.pose[b].to_world(shape(b).bounding_centre());
-    centre[b] = 0.5 * (c0 + c1);
-    radius[b] = shape(b).bounding_radius() + 0.5 * (c1 - c0).norm();
-    lo = lo.cwiseMin(centre[b] - Vec3::Constant(radius[b]));
-    hi = hi.cwiseMax(centre[b] + Vec3::Constant(radius[b]));
-    cell = std::max(cell, radius[b]);
-  }
-  if (n == 0) return;
-  // Cells one covering radius wide (each body in at most 27 cells; a particle meets few
-  // false candidates), at most 2^21 cells.
-  const Vec3 extent = hi - lo;
-  while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 21)) cell *= 2;
-  origin_ = lo;
-  inv_cell_ = 1.0 / cell;
-  for (int a = 0; a < 3; ++a) dims_[a] = cells_along(extent[a] / cell);
-  const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
-  start_.assign(cells + 1, 0);
-  auto for_cells = [&](std::size_t b, auto&& visit) {
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      c0[a] = clamped_cell((centre[b][a] - radius[b] - lo[a]) * inv_cell_, dims_[a]);
-      c1[a] = clamped_cell((centre[b][a] + radius[b] - lo[a]) * inv_cell_, dims_[a]);
-    }
-    for (int k = c0[2]; k <= c1[2]; ++k)
-      for (int j = c0[1]; j <= c1[1]; ++j)
-        for (int i = c0[0]; i <= c1[0]; ++i)
-          visit(i + static_cast<std::size_t>(dims_[0]) * (j + dims_[1] * k));
-  };
-  for (std::size_t b = 0; b < n; ++b) for_cells(b, [&](std::size_t c) { ++start_[c + 1]; });
-  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  items_.resize(start_[cells]);
-  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t b = 0; b < n; ++b)  // ascending b: each cell's list is sorted
-    for_cells(b, [&](std::size_t c) { items_[fill[c]++] = static_cast<std::uint32_t>(b); });
-  cover_centre_ = centre;
-  cover_radius2_.resize(n);
-  for (std::size_t b = 0; b < n; ++b)
-    cover_radius2_[b] = radius[b] * (1.0 + kNearMargin) * (radius[b] * (1.0 + kNearMargin));
-  build_near_grid(centre, radius, lo, hi, cell / kNearRefinement);
-}
-
-// Occupancy bits of cells `cell` wide over [lo, hi]: set where the cell box meets a covering sphere
-// grown by kNearMargin (rounding of the frame maps). A point in an empty cell, or outside the
-// grid, lies outside every covering sphere, so outside every body's bounding sphere at t and at
-// t + dt (the covering sphere holds both), where f < 1 (Metaball::bounding_radius).
-void SoluteBodyInteraction::StepBodies::build_near_grid(const std::vector<Vec3>& centre,
-                                                        const std::vector<double>& radius,
-                                                        const Vec3& lo, const Vec3& hi,
-                                                        double cell) {
-  const Vec3 extent = hi - lo;
-  while (extent.x() / cell * (extent.y() / cell) * (extent.z() / cell) > double(1 << 22)) cell *= 2;
-  std::size_t cells = 1;
-  for (int a = 0; a < 3; ++a) {
-    near_.origin[a] = lo[a];
-    near_.dims[a] = cells_along(extent[a] / cell);
-    near_.last_cell[a] = near_.dims[a] - 1;
-    cells *= static_cast<std::size_t>(near_.dims[a]);
-  }
-  near_.inv_cell = 1.0 / cell;
-  near_occupied_.assign(cells / 32 + 1, 0);
-  for (std::size_t b = 0; b < centre.size(); ++b) {
-    const double r = radius[b] * (1.0 + kNearMargin);
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      c0[a] =
-          std::clamp(static_cast<int>((centre[b][a] - r - lo[a]) / cell) - 1, 0, near_.dims[a] - 1);
-      c1[a] =
-          std::clamp(static_cast<int>((centre[b][a] + r - lo[a]) / cell) + 1, 0, near_.dims[a] - 1);
-    }
-    for (int k = c0[2]; k <= c1[2]; ++k)
-      for (int j = c0[1]; j <= c1[1]; ++j)
-        for (int i = c0[0]; i <= c1[0]; ++i) {
-          const Vec3 box_lo = lo + cell * Vec3(i, j, k);
-          const Vec3 nearest = centre[b].cwiseMax(box_lo).cwiseMin(box_lo + Vec3::Constant(cell));
-          const std::size_t c = i + static_cast<std::size_t>(near_.dims[0]) *
-                                        (j + static_cast<std::size_t>(near_.dims[1]) * k);
-          if ((nearest - centre[b]).norm() <= r)
-            near_occupied_[c >> 5] |= std::uint32_t{1} << (c & 31);
-        }
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Per-particle work.

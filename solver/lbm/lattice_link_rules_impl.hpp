@@ -14,6 +14,53 @@ namespace rwmi::lbm {
 
 // ---------------------------------------------------------------- applying links
 
+template <class T>
+template <typename LatticeSolver<T>::View v>
+void LatticeSolver<T>::compute_node_moments() {
+  const index_t count = static_cast<index_t>(moment_nodes_.size());
+  detail::chunks(count, count < detail::kSerialLinks / 4, [&](index_t r0, index_t r1) {
+    for (index_t r = r0; r < r1; ++r) {
+      T rho, u[3];
+      post_collision_moments<v>(moment_nodes_[r], rho, u);
+      node_moments_[r] = {rho, u[0], u[1], u[2]};
+    }
+  });
+}
+
+// The wall-side reset of particle link k: f_d at the solid node x + e_d (the population the
+// fluid node streamed into the body) becomes the equilibrium at density 1 and the wall
+// velocity, so that the node behind a moving wall follows the body's rigid motion. Its slot:
+// a[opp d][x] after an even kernel, a[d][x + e_d] otherwise. Written with the scatter (no link
+// reads it: writes_in_gather), or in the gather itself.
+template <class T>
+template <typename LatticeSolver<T>::View v>
+index_t LatticeSolver<T>::wall_side_slot(const BoundaryLink& k) const {
+  return v == View::kAaEven ? kOpp[k.dir] * stride_ + k.node : k.dir * stride_ + k.partner;
+}
+
+template <class T>
+T LatticeSolver<T>::wall_side_value(const BoundaryLink& k) const {
+  return equilibrium_shifted<T>(k.dir, 1.0, k.wall_velocity[0] - 0.5 * force_lb_[0],
+                                k.wall_velocity[1] - 0.5 * force_lb_[1],
+                                k.wall_velocity[2] - 0.5 * force_lb_[2]);
+}
+
+// Whether particle link k writes its incoming value and its wall-side reset during the gather,
+// without the two-phase buffer. Safe when x - e_d is fluid (k.back >= 0): then no other link
+// reads either slot -- the only readers of a[d][x + e_d] and of f_d^*(x)'s slot besides k are
+// the opposite link (x, opp d), which exists only when x - e_d is inside a body, and the
+// anti-bounce-back rule, which reads every population of its node (no such link in the
+// lattice: fuse_particle_writes_).
+// The reference path never does: it stays the plain two-phase form the fast path is tested
+// against.
+template <class T>
+template <typename LatticeSolver<T>::View v, class L>
+bool LatticeSolver<T>::writes_in_gather(const L& k) const {
+  if constexpr (std::is_same_v<L, BoundaryLink> && v != View::kReference)
+    return fuse_particle_writes_ && k.back >= 0;
+  return false;
+}
+
 // Gather (every rule reads post-collision values only, so all reads precede all writes), then
 // scatter, then the momentum per group: summed per chunk in link order, then over the chunks
 // in order (deterministic for a given thread count).
