@@ -11,8 +11,18 @@ file(READ ${RWMI_DEFAULT_SCENE_FILE} RWMI_DEFAULT_SCENE_JSON)
 get_filename_component(RWMI_DEFAULT_SCENE_DIR ${RWMI_DEFAULT_SCENE_FILE} DIRECTORY)
 configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
+# The §4 oscillator scenes of `rwmi study oscillator`, embedded the same way.
+foreach(variant "" "_quick")
+  set(file ${PROJECT_SOURCE_DIR}/pipelines/scenes/paper_4_oscillator${variant}.json)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+endforeach()
+file(READ ${PROJECT_SOURCE_DIR}/pipelines/scenes/paper_4_oscillator.json RWMI_OSCILLATOR_JSON)
+file(READ ${PROJECT_SOURCE_DIR}/pipelines/scenes/paper_4_oscillator_quick.json
+  RWMI_OSCILLATOR_QUICK_JSON)
+configure_file(oscillator_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp @ONLY)
+
 add_executable(rwmi main.cpp scene_input.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
-  ${RWMI_COMMAND_SOURCES})
+  oscillator_runs.cpp ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp ${RWMI_COMMAND_SOURCES})
 target_link_libraries(rwmi PRIVATE rwmi_options CLI11::CLI11)
 foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis)
   if(TARGET rwmi_${lib})

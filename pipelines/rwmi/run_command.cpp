@@ -29,24 +29,6 @@ struct RunArguments {
   bool quiet = false;
 };
 
-// The output folder must be creatable before the run starts (exit 2 otherwise, not a crash
-// after the first steps).
-void prepare_output_dir(const std::filesystem::path& dir) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir))
-    throw InputError("output.dir", "\"" + dir.string() + "\"",
-                     "a folder that can be created and written (" + error.message() + ")");
-  // A folder that exists but refuses files (/proc, read-only, no permission): probe it.
-  const std::filesystem::path probe = unique_temporary_path(dir / "write-probe");
-  std::FILE* file = std::fopen(probe.c_str(), "wb");
-  if (!file || std::fclose(file) != 0)
-    throw InputError(
-        "output.dir", "\"" + dir.string() + "\"",
-        std::string("a folder where files can be written (") + std::strerror(errno) + ")");
-  std::filesystem::remove(probe, error);
-}
-
 int run(const RunArguments& args) {
   const scene::Scene scene = load_command_scene(args.scene, args.overrides);
   scene::RunOptions options;

@@ -309,12 +309,7 @@ std::uint64_t FluidParticleCoupling::mismatches(const BodyKinematics& now) const
 }
 
 double FluidParticleCoupling::fluid_mass() const {
-  return parallel_sum<double>(fluid_.node_count(), [&](index_t n) {
-    if (owner_[n] != -1) return 0.0;
-    double m = 0.0;
-    for (int i = 0; i < lbm::kQ; ++i) m += fluid_.population(i, n);
-    return m;
-  });
+  return fluid_.mass_where_unowned(owner_);
 }
 
 }  // namespace rwmi::coupling

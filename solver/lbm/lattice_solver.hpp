@@ -47,9 +47,14 @@ class LatticeSolver final : public LbmSolver {
   void set_population(int i, index_t n, double f) override;
   void compute_moments(std::vector<double>& rho,
                        std::array<std::vector<double>, 3>& u) const override;
+  double mass_where_unowned(const std::vector<std::int32_t>& owner) const override;
   void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) override;
 
  private:
+  // Where f_i of the nodes of row (y, z) lie for x = 0..N_x-1: a[base[i] + wrap(x - shift[i])]
+  // (population_slot() decoded once per row).
+  void row_slots(index_t row, index_t (&base)[kQ], int (&shift)[kQ]) const;
+
   // A domain-face or solid-flag link (particle links are BoundaryLinks, kept as committed;
   // the rules read both through the same field names).
   struct Link {

@@ -101,24 +101,66 @@ void LatticeSolver<T>::set_population(int i, index_t n, double f) {
 }
 
 template <class T>
+void LatticeSolver<T>::row_slots(index_t row, index_t (&base)[kQ], int (&shift)[kQ]) const {
+  using detail::wrap;
+  const bool swapped = config_.streaming == Streaming::kFast && (steps_ & 1);
+  const int nx = n_[0], ny = n_[1], nz = n_[2];
+  const int y = static_cast<int>(row % ny), z = static_cast<int>(row / ny);
+  for (int i = 0; i < kQ; ++i) {
+    shift[i] = swapped ? kE[i][0] : 0;
+    base[i] = swapped ? kOpp[i] * stride_ + nx * (wrap(y - kE[i][1], ny) +
+                                                  static_cast<index_t>(ny) * wrap(z - kE[i][2], nz))
+                      : i * stride_ + row * nx;
+  }
+}
+
+// Row by row through row_slots(): the same sums in the same order as through population(), so
+// the same moments bit for bit.
+template <class T>
 void LatticeSolver<T>::compute_moments(std::vector<double>& rho,
                                        std::array<std::vector<double>, 3>& u) const {
+  using detail::wrap;
   rho.resize(nodes_);
   for (auto& c : u) c.resize(nodes_);
-  for_each_cell(nodes_, [&](index_t n) {
-    if (solid_[n]) {
-      rho[n] = 1.0;
-      u[0][n] = u[1][n] = u[2][n] = 0.0;
-      return;
+  const int nx = n_[0];
+  for_each_cell(static_cast<index_t>(n_[1]) * n_[2], [&](index_t row) {
+    index_t base[kQ];
+    int shift[kQ];
+    row_slots(row, base, shift);
+    for (int x = 0; x < nx; ++x) {
+      const index_t n = row * nx + x;
+      if (solid_[n]) {
+        rho[n] = 1.0;
+        u[0][n] = u[1][n] = u[2][n] = 0.0;
+        continue;
+      }
+      double r = 0, j[3] = {0, 0, 0};
+      for (int i = 0; i < kQ; ++i) {
+        const double f = static_cast<double>(a_[base[i] + wrap(x - shift[i], nx)]) + kW[i];
+        r += f;
+        for (int a = 0; a < 3; ++a) j[a] += kE[i][a] * f;
+      }
+      rho[n] = r;
+      for (int a = 0; a < 3; ++a) u[a][n] = (j[a] + 0.5 * force_lb_[a]) / r;
     }
-    double r = 0, j[3] = {0, 0, 0};
-    for (int i = 0; i < kQ; ++i) {
-      const double f = population(i, n);
-      r += f;
-      for (int a = 0; a < 3; ++a) j[a] += kE[i][a] * f;
+  });
+}
+
+template <class T>
+double LatticeSolver<T>::mass_where_unowned(const std::vector<std::int32_t>& owner) const {
+  using detail::wrap;
+  const int nx = n_[0];
+  return parallel_sum<double>(static_cast<index_t>(n_[1]) * n_[2], [&](index_t row) {
+    index_t base[kQ];
+    int shift[kQ];
+    row_slots(row, base, shift);
+    double m = 0.0;
+    for (int x = 0; x < nx; ++x) {
+      if (owner[row * nx + x] >= 0) continue;
+      for (int i = 0; i < kQ; ++i)
+        m += static_cast<double>(a_[base[i] + wrap(x - shift[i], nx)]) + kW[i];
     }
-    rho[n] = r;
-    for (int a = 0; a < 3; ++a) u[a][n] = (j[a] + 0.5 * force_lb_[a]) / r;
+    return m;
   });
 }
 

@@ -77,6 +77,9 @@ class LbmSolver {
   // Density and velocity (lattice units) of every node, Guo-shifted; solid nodes 1 and 0.
   virtual void compute_moments(std::vector<double>& rho,
                                std::array<std::vector<double>, 3>& u) const = 0;
+  // Sum of the populations over the nodes with owner[n] < 0 (lattice units): the fluid mass
+  // when `owner` marks the nodes that bodies cover (fluid-particle coupling).
+  virtual double mass_where_unowned(const std::vector<std::int32_t>& owner) const = 0;
   // Sets node n to the equilibrium at density rho and velocity u (lattice units).
   void set_equilibrium(index_t n, double rho, const Vec3& u);
   // Sets each nodes[k] to the equilibrium at density 1 and velocity u[k] (lattice units), in

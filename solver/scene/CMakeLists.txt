@@ -6,5 +6,6 @@ rwmi_add_module(scene
           body_series.cpp body_velocity_estimate.cpp
           render_settings.cpp stage_table.cpp run_summary.cpp observer.cpp run.cpp
           fluid_parser.cpp solute_parser.cpp boundary_height.cpp boundary_observer.cpp
+          dispersion_observer.cpp
   DEPS rwmi::common rwmi::io rwmi::rwm rwmi::lbm rwmi::shape_mesh rwmi::dem rwmi::coupling rwmi::imaging
        nlohmann_json::nlohmann_json)

@@ -78,9 +78,7 @@ void finish_lbm(const json& numerics, Scene& scene) {
   }
   lbm::LbmConfig& c = scene.fluid.lbm;
   c.units.dt = scene.numerics.dt;
-  JsonObject o(numerics, "numerics",
-               {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky",
-                "precision", "streaming", "mach_limit", "dem_dt", "dem_safety", "bounce_back"});
+  JsonObject o(numerics, "numerics", kNumericsKeys);
   if (o.has("bounce_back")) {
     if (!scene.bodies.enabled)
       throw InputError("numerics.bounce_back", show(numerics.at("bounce_back")),

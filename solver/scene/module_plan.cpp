@@ -171,7 +171,7 @@ void describe_bodies(const BodiesConfig& p, Lines& out) {
 
 void describe_solute(const Scene& scene, const Units& units, Lines& out) {
   const SoluteConfig& s = scene.solute;
-  const double step_length = std::sqrt(2 * s.diffusion * scene.numerics.dt);
+  const double step_length = std::sqrt(2 * s.diffusion * scene.numerics.solute_dt());
   out.push_back("solute: " + std::to_string(s.particle_count()) + " particles in " +
                 std::to_string(s.sources.size()) + " source(s), D = " + format_number(s.diffusion) +
                 " m^2/s = " + brief(units.diffusivity_to_lattice(s.diffusion)) +
@@ -217,6 +217,15 @@ void describe_output(const Scene& scene, const ModulePlan& plan, Lines& out) {
                   "        boundary height (paper 3.2): side view along %s, crossing at %.3g of "
                   "the layer's initial concentration, boundary_height.csv at every output step",
                   axis_name(o.boundary_height.camera_axis), o.boundary_height.level);
+    out.push_back(line);
+  }
+  if (o.dispersion.enabled) {
+    char line[200];
+    std::snprintf(
+        line, sizeof line,
+        "        dispersion (paper 4): z profile and Eq. 39 velocities along (%.3g, %.3g, "
+        "%.3g) into profile_z.csv, dispersion.csv",
+        o.dispersion.direction.x(), o.dispersion.direction.y(), o.dispersion.direction.z());
     out.push_back(line);
   }
 }

@@ -47,4 +47,20 @@ Pose StepView::body_shape_pose(std::size_t body) const {
   return simulation_.dem()->shape_frame_pose(body);
 }
 
+Vec3 StepView::body_velocity(std::size_t body) const {
+  return simulation_.dem()->bodies().velocity[body];
+}
+
+double StepView::body_volume(std::size_t body) const {
+  return simulation_.dem()->bodies().volume[body];
+}
+
+double StepView::fluid_mass_change() const {
+  if (!simulation_.fluid_bodies()) return 0.0;
+  const FluidBodyTotals t = simulation_.fluid_body_totals();
+  const double dx = simulation_.scene().domain.dx;
+  // The lattice mass is in units of the reference density times a node's volume.
+  return (t.fluid_mass_end - t.fluid_mass_start) * simulation_.scene().fluid.density * dx * dx * dx;
+}
+
 }  // namespace rwmi::scene

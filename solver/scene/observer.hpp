@@ -37,6 +37,11 @@ class StepView {
   std::size_t body_count() const;
   int body_shape(std::size_t body) const;  // index into scene().bodies.shapes / shape_meshes()
   Pose body_shape_pose(std::size_t body) const;  // shape-file frame -> world
+  Vec3 body_velocity(std::size_t body) const;    // centre of mass [m/s]
+  double body_volume(std::size_t body) const;    // [m^3]
+  // The fluid's mass change since the start [kg] (the refill minus the covered nodes of the
+  // moving bodies; 0 without the fluid-particle coupling).
+  double fluid_mass_change() const;
   // One closed surface mesh per body shape, in its shape-file frame (built once per run, and
   // only when a body output or an observer needs it).
   const std::vector<ShapeMesh>& shape_meshes() const { return meshes_; }

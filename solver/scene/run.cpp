@@ -10,6 +10,7 @@
 #include "solver/scene/body_output.hpp"
 #include "solver/scene/body_series.hpp"
 #include "solver/scene/boundary_observer.hpp"
+#include "solver/scene/dispersion_observer.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/scene_output.hpp"
@@ -133,8 +134,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   Simulation sim(scene);
   // The solver's own measurements observe the run like vis/'s snapshots, after them.
   const std::unique_ptr<Observer> boundary = make_boundary_observer(scene, dir);
+  const std::unique_ptr<Observer> dispersion = make_dispersion_observer(scene, dir);
   std::vector<Observer*> all_observers = observers;
-  if (boundary) all_observers.push_back(boundary.get());
+  for (Observer* o : {boundary.get(), dispersion.get()})
+    if (o) all_observers.push_back(o);
   RunOutputs outputs(sim, plan, dir, all_observers);
   io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
   outputs.at_step();

@@ -140,6 +140,15 @@ struct BoundaryHeightConfig {
   double level = 0.5;   // crossing level as a fraction of the layer's initial concentration
 };
 
+// output.dispersion: the paper's §4 measurement (dispersion_observer.hpp): profile_z.csv and
+// dispersion.csv every `every_steps` steps or `every_time` seconds (default: the output steps).
+struct DispersionConfig {
+  bool enabled = false;
+  long long every_steps = 0;
+  double every_time = 0.0;         // [s]
+  Vec3 direction = Vec3::UnitX();  // unit vector of the velocities of Eq. 39
+};
+
 struct OutputConfig {
   std::filesystem::path dir = "out";
   long long every_steps = 0;  // > 0: every N steps
@@ -160,6 +169,7 @@ struct OutputConfig {
   bool render = false;
   RenderSettings render_settings;
   BoundaryHeightConfig boundary_height;
+  DispersionConfig dispersion;
 };
 
 struct NumericsConfig {
@@ -167,6 +177,10 @@ struct NumericsConfig {
   long long steps = 0;    // number of time steps
   double end_time = 0.0;  // steps * dt [s]
   int threads = 0;        // 0 = all cores
+  // The random walk steps once every `solute_every` steps with dt_s = solute_every * dt
+  // (Eq. 9 with its own time step); 1 = every step.
+  long long solute_every = 1;
+  double solute_dt() const { return static_cast<double>(solute_every) * dt; }
 };
 
 struct Scene {

@@ -115,10 +115,7 @@ DomainConfig read_domain(const json& value) {
 // --- numerics and output --------------------------------------------------------------------
 
 NumericsConfig read_numerics(const json& value) {
-  JsonObject o(
-      value, "numerics",
-      {"dt", "end_time", "steps", "threads", "collision", "trt_magic", "smagorinsky", "precision",
-       "streaming", "mach_limit", "dem_dt", "dem_safety", "bounce_back", "dem_max_failed_solves"});
+  JsonObject o(value, "numerics", kNumericsKeys);
   NumericsConfig n;
   n.dt = o.number("dt", Range::positive("s"));
   if (o.has("end_time") == o.has("steps"))
@@ -142,6 +139,11 @@ NumericsConfig read_numerics(const json& value) {
   }
   n.end_time = static_cast<double>(n.steps) * n.dt;
   n.threads = static_cast<int>(o.integer_or("threads", 0, 0, 1024));
+  n.solute_every = o.integer_or("solute_every", 1, 1, 1000000);
+  if (n.steps % n.solute_every != 0)
+    throw InputError("numerics.solute_every", std::to_string(n.solute_every),
+                     "a divisor of the step count " + std::to_string(n.steps) +
+                         " (the last random-walk step must end with the run)");
   return n;
 }
 
@@ -208,10 +210,52 @@ BoundaryHeightConfig read_boundary_height(const json& value, const Scene& scene)
   return b;
 }
 
+// output.dispersion: `true`, or {enabled, every_steps | every_time, direction}. Needs a solute;
+// the direction defaults to the oscillation's (particles.oscillation), else x.
+DispersionConfig read_dispersion(const json& value, const Scene& scene, const OutputConfig& out) {
+  const std::string path = "output.dispersion";
+  DispersionConfig d;
+  d.every_steps = out.every_steps;
+  d.every_time = out.every_time;
+  if (scene.bodies.enabled && scene.bodies.forces.oscillation.period > 0 &&
+      scene.bodies.forces.oscillation.direction.norm() > 0)
+    d.direction = scene.bodies.forces.oscillation.direction.normalized();
+  if (value.is_boolean()) {
+    d.enabled = value.get<bool>();
+  } else {
+    JsonObject o(value, path, {"enabled", "every_steps", "every_time", "direction"});
+    d.enabled = o.boolean_or("enabled", true);
+    if (o.has("every_steps") && o.has("every_time"))
+      throw InputError(o.key_path("every_time"), show(value.at("every_time")),
+                       "either every_steps or every_time, not both");
+    if (o.has("every_steps")) {
+      d.every_steps = o.integer("every_steps", 1, kMaxSteps);
+      d.every_time = 0.0;
+    }
+    if (o.has("every_time")) {
+      d.every_time = o.number("every_time", Range::positive("s"));
+      d.every_steps = 0;
+      if (d.every_time < scene.numerics.dt * (1 - 1e-9))
+        throw InputError(o.key_path("every_time"), format_number(d.every_time),
+                         "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
+    }
+    if (o.has("direction")) {
+      const Vec3 v = o.vec3("direction", Range::any(""));
+      if (!(v.norm() > 0))
+        throw InputError(o.key_path("direction"), show_vec(v), "a non-zero vector");
+      d.direction = v.normalized();
+    }
+  }
+  if (d.enabled && !scene.solute.enabled)
+    throw InputError(path, show(value),
+                     "no such key without a solute section (it measures the solute's z profile)");
+  return d;
+}
+
 OutputConfig read_output(const json& value, const Scene& scene) {
   JsonObject o(value, "output",
                {"dir", "every_steps", "every_time", "fields", "particles", "bodies", "render",
-                "boundary_height"});
+                "boundary_height", "dispersion"});
   OutputConfig out;
   out.dir = o.string_or("dir", "out");
   if (out.dir.empty()) throw InputError("output.dir", "\"\"", "a folder name");
@@ -265,6 +309,7 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   }
   if (o.has("boundary_height"))
     out.boundary_height = read_boundary_height(value.at("boundary_height"), scene);
+  if (o.has("dispersion")) out.dispersion = read_dispersion(value.at("dispersion"), scene, out);
   return out;
 }
 

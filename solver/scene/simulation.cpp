@@ -39,7 +39,7 @@ Simulation::Simulation(const Scene& scene)
       grid_(node_grid_for(domain_, scene.domain.dx)),
       sampler_(make_sampler(scene)) {
   walk_.diffusion = scene.solute.diffusion;
-  walk_.dt = scene.numerics.dt;
+  walk_.dt = scene.numerics.solute_dt();
   walk_.seed = scene.solute.seed;
   if (scene.fluid.model == FlowModel::kLbm) {
     fluid_ = lbm::LbmSolver::create(scene.fluid.lbm);
@@ -64,7 +64,7 @@ void Simulation::setup_solute_bodies() {
   if (!scene_.solute.enabled || !dem_ || dem_->bodies().size() == 0) return;
   coupling::SoluteBodyParams params;
   params.diffusion = scene_.solute.diffusion;
-  params.dt = scene_.numerics.dt;
+  params.dt = scene_.numerics.solute_dt();
   params.seed = scene_.solute.seed;
   solute_bodies_ = std::make_unique<coupling::SoluteBodyInteraction>(body_shapes_, domain_, params);
   solutes_.track_previous(true);
@@ -169,7 +169,8 @@ void Simulation::apply_hydrodynamic_forces() {
 }
 
 void Simulation::step_bodies() {
-  if (solute_bodies_) poses_before_ = body_poses();  // the poses at t, for the solute stage
+  // The poses at the start of the random walk's step, for the solute stage.
+  if (solute_bodies_ && step_ % scene_.numerics.solute_every == 0) poses_before_ = body_poses();
   const long long n = scene_.bodies.sub_steps;
   for (long long s = 0; s < n; ++s) {
     dem_->step();
@@ -208,9 +209,14 @@ void Simulation::update_moving_boundaries() {
   fluid_body_totals_.add(fluid_bodies_->stats());
 }
 
+// With numerics.solute_every = k the walk steps from t_{n+1-k} to t_{n+1} on every k-th step,
+// sampling the flow at t_n (the midpoint of that interval for k = 2); its random numbers are
+// keyed by the walk's own step index.
 void Simulation::step_solute() {
+  const long long k = scene_.numerics.solute_every;
+  if ((step_ + 1) % k != 0) return;
   solute_steps_ += static_cast<double>(solutes_.size());
-  const auto step = static_cast<std::uint64_t>(step_);
+  const auto step = static_cast<std::uint64_t>(step_ / k);
   random_walk_step(solutes_, sampler_, domain_, walk_, step, ledger_);
   if (solute_bodies_)
     solute_body_stats_.add(

@@ -94,6 +94,34 @@ TEST(VelocityField, KernelVelocityEqualsComputeMomentsInBothPhasesAndPrecisions)
         expect_kernel_velocity_matches(op, p, st);
 }
 
+// compute_moments (row-wise slots) against the readable definition through population(i, n),
+// in both AA phases: the same sums in the same order, so equal bit for bit.
+TEST(VelocityField, ComputeMomentsEqualsThePopulationSumsExactly) {
+  for (Precision p : {Precision::kFloat, Precision::kDouble}) {
+    auto s = LbmSolver::create(channel(Collision::kRegularized, p, Streaming::kFast));
+    s->set_solid(obstacles(*s));
+    perturb(*s);
+    std::vector<double> rho;
+    std::array<std::vector<double>, 3> u;
+    for (int step = 0; step < 2; ++step, s->step()) {
+      s->compute_moments(rho, u);
+      for (index_t n = 0; n < s->node_count(); ++n) {
+        if (s->solid()[n]) continue;
+        double r = 0, j[3] = {0, 0, 0};
+        for (int i = 0; i < kQ; ++i) {
+          const double f = s->population(i, n);
+          r += f;
+          for (int a = 0; a < 3; ++a) j[a] += kE[i][a] * f;
+        }
+        ASSERT_EQ(rho[n], r) << "node " << n << " step " << step;
+        const Vec3 force = s->config().body_acceleration;  // units 1: lattice = SI
+        for (int a = 0; a < 3; ++a)
+          ASSERT_EQ(u[a][n], (j[a] + 0.5 * force[a]) / r) << "node " << n << " component " << a;
+      }
+    }
+  }
+}
+
 TEST(VelocityField, OffByDefaultAndOneStepPerRequest) {
   auto s = LbmSolver::create(channel(Collision::kTrt, Precision::kDouble, Streaming::kFast));
   perturb(*s);

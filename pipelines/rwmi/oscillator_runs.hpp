@@ -1,0 +1,50 @@
+#pragma once
+// The runs of `rwmi study oscillator` (paper §4): one run of the embedded oscillator scene per
+// shape and realization, in <out>/runs/<shape>/r<k>/, reusing a finished run whose scene is
+// the same; then the per-run figures the study reports beside the analysis (the stroke, peak
+// body speed, particle Re and lattice velocity that the paper's choices of Eq. 37 give).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rwmi {
+
+struct OscillatorStudyPlan {
+  bool quick = false;
+  std::vector<std::string> shapes = {"sphere", "A", "B", "C", "D"};
+  int realizations = 3;
+  std::filesystem::path out = "study_oscillator";
+  std::vector<std::string> overrides;  // --set key.path=value, applied to every run
+  int threads = -1;                    // < 0: the scene's numerics.threads
+  bool quiet = false;
+};
+
+// One finished realization and what its dispersion.csv and summary.json say about it.
+struct OscillatorRun {
+  std::string shape;
+  int realization = 0;
+  std::filesystem::path dir;
+  std::filesystem::path shape_file;
+  bool reused = false;
+  double wall_s = 0.0;  // the run's own wall time (summary.json)
+  long long steps = 0;
+  double peak_body_speed = 0.0;        // max |<u_p>| over the output times [m/s]
+  double stroke = 0.0;                 // peak-to-peak bed displacement over the last period [m]
+  double particle_reynolds = 0.0;      // peak_body_speed * 2R / nu
+  double lattice_velocity = 0.0;       // peak_body_speed * dt / dx
+  double max_fluid_mass_change = 0.0;  // max |fluid mass change| / fluid mass
+  bool ledger_balanced = false;
+  double max_overlap_ratio = 0.0;  // largest DEM overlap / R_s
+};
+
+// The shape file of a study shape name (sphere, A, B, C, D): data/particles/<name>.json in the
+// source tree; InputError for another name.
+std::filesystem::path oscillator_shape_file(const std::string& shape);
+
+// Runs (or reuses) every realization of every shape; throws InputError / NumericalError.
+std::vector<OscillatorRun> run_oscillator_cases(const OscillatorStudyPlan& plan);
+
+// <out>/runs.csv: one row per realization with the figures above.
+void write_runs_table(const std::vector<OscillatorRun>& runs, const std::filesystem::path& file);
+
+}  // namespace rwmi
