@@ -1,11 +1,13 @@
 #pragma once
-// Helpers shared by the scene tests: the InputError of a scene that must be refused.
+// Helpers shared by the scene tests: the InputError of a scene that must be refused, a
+// particles.shapes entry of a shipped shape file, the solute found inside the bodies.
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "solver/common/error.hpp"
 #include "solver/scene/scene_parser.hpp"
+#include "solver/scene/simulation.hpp"
 
 namespace rwmi::scene::testing {
 
@@ -18,6 +20,28 @@ inline InputError error_of(const nlohmann::json& scene) {
   }
   ADD_FAILURE() << "scene was accepted: " << scene.dump();
   return InputError("", "", "");
+}
+
+// particles.shapes with one shape: data/particles/<file>.json of the source tree scaled to the
+// volume-equivalent radius [m].
+inline nlohmann::json one_shape(const std::string& name, const std::string& file, double radius) {
+  return nlohmann::json::array(
+      {{{"name", name},
+        {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/" + file + ".json"},
+        {"equivalent_radius", radius}}});
+}
+
+// Solute particles strictly inside a body (f > 1, Eq. 3) at the bodies' current poses.
+inline std::size_t solute_inside_bodies(const Simulation& sim, const Scene& scene) {
+  const coupling::BodyPoses poses = sim.body_poses();
+  const SoluteParticles& p = sim.solutes();
+  std::size_t inside = 0;
+  for (std::size_t b = 0; b < poses.pose.size(); ++b) {
+    const Metaball& shape = scene.bodies.shapes[poses.shape[b]].shape;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      inside += shape.value(poses.pose[b].to_body(Vec3(p.x[i], p.y[i], p.z[i]))) > 1.0;
+  }
+  return inside;
 }
 
 inline bool contains(const std::string& text, const std::string& part) {

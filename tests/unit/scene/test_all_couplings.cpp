@@ -5,6 +5,8 @@
 // motion (drag) while the fluid around it is set moving.
 #include <gtest/gtest.h>
 
+#include "scene_test_helpers.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -36,10 +38,7 @@ json driven_sphere_in_solute() {
     "output": {"every_steps": 100},
     "numerics": {"dt": 2e-3, "steps": 60}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "ball"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.004}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("ball", "sphere", 0.004);
   return s;
 }
 
@@ -53,13 +52,7 @@ TEST(AllCouplings, DrivenSphereThroughFluidAndSolute) {
     sim.advance();
     sim.check_state();  // ledger balanced, positions finite
     ASSERT_EQ(sim.fluid_bodies()->mismatches(sim.body_kinematics()), 0u) << "step " << step;
-    const coupling::BodyPoses poses = sim.body_poses();
-    const Metaball& shape = scene.bodies.shapes[0].shape;
-    const SoluteParticles& p = sim.solutes();
-    std::size_t inside = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      inside += shape.value(poses.pose[0].to_body(Vec3(p.x[i], p.y[i], p.z[i]))) > 1.0;
-    ASSERT_EQ(inside, 0u) << "step " << step;
+    ASSERT_EQ(scene::testing::solute_inside_bodies(sim, scene), 0u) << "step " << step;
   }
   // The body swept 2.4 mm (60 x 0.04 mm): nodes were covered and refilled.
   const FluidBodyTotals t = sim.fluid_body_totals();

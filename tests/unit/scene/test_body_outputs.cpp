@@ -2,6 +2,7 @@
 // bodies.csv (header, row count, values equal to the DEM state), the force arrays of
 // particles_*.vtp, and the parse rules of output.bodies.every_steps and the "solid" field.
 #include <gtest/gtest.h>
+
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -9,6 +10,7 @@
 #include <vtkPolyData.h>
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPolyDataReader.h>
+#include "scene_test_helpers.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -48,10 +50,7 @@ json two_body_scene() {
     "output": {"every_steps": 100},
     "numerics": {"dt": 1e-3, "steps": 200}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "ball"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.004}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("ball", "sphere", 0.004);
   return s;
 }
 

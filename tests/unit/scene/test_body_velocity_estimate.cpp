@@ -4,6 +4,8 @@
 // warning above 70 % of it).
 #include <gtest/gtest.h>
 
+#include "scene_test_helpers.hpp"
+
 #include <cmath>
 
 #include "solver/common/error.hpp"
@@ -81,10 +83,7 @@ json lbm_particle_scene(double density) {
     "output": {"every_steps": 10},
     "numerics": {"dt": 1e-3, "steps": 10, "collision": "regularized"}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "ball"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.004}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("ball", "sphere", 0.004);
   s["particles"]["materials"] = json::array({{{"name", "grain"}, {"density", density}}});
   return s;
 }

@@ -9,6 +9,8 @@
 // their errors naming the key.
 #include <gtest/gtest.h>
 
+#include "scene_test_helpers.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -150,10 +152,7 @@ json layer_scene() {
     "output": {"boundary_height": {"camera_axis": "x", "level": 0.4}},
     "numerics": {"dt": 1e-3, "steps": 2}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "a"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/A.json"},
-                    {"equivalent_radius", 0.004}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("a", "A", 0.004);
   return s;
 }
 

@@ -42,23 +42,8 @@ json small_bed() {
     "output": {"every_steps": 1000, "dispersion": {"every_steps": 10}},
     "numerics": {"dt": 1e-3, "steps": 60, "collision": "regularized", "solute_every": 2}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "ball"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.003}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("ball", "sphere", 0.003);
   return s;
-}
-
-std::size_t solute_inside_bodies(const Simulation& sim, const Scene& scene) {
-  const coupling::BodyPoses poses = sim.body_poses();
-  const SoluteParticles& p = sim.solutes();
-  std::size_t inside = 0;
-  for (std::size_t b = 0; b < poses.pose.size(); ++b) {
-    const Metaball& shape = scene.bodies.shapes[poses.shape[b]].shape;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      inside += shape.value(poses.pose[b].to_body(Vec3(p.x[i], p.y[i], p.z[i]))) > 1.0;
-  }
-  return inside;
 }
 
 TEST(Oscillator, DispersionSamplesAreTheStateAndTheInvariantsHold) {
@@ -71,7 +56,7 @@ TEST(Oscillator, DispersionSamplesAreTheStateAndTheInvariantsHold) {
   for (long step = 0; step < scene.numerics.steps; ++step) {
     sim.advance();
     sim.check_state();  // ledger balanced, positions finite
-    ASSERT_EQ(solute_inside_bodies(sim, scene), 0u) << "step " << step;
+    ASSERT_EQ(scene::testing::solute_inside_bodies(sim, scene), 0u) << "step " << step;
     ASSERT_LT(sim.dem()->stats().max_overlap_ratio, 0.5) << "step " << step;  // m|a|/k_n bound
     const StepView view(sim, no_meshes);
     // The profile: every present particle in its layer, mass m_s each.

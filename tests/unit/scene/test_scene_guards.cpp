@@ -6,6 +6,8 @@
 // memory.
 #include <gtest/gtest.h>
 
+#include "scene_test_helpers.hpp"
+
 #include <string>
 
 #include "solver/common/error.hpp"
@@ -30,10 +32,7 @@ json two_bodies(double z0 = 0.01, double z1 = 0.025) {
                              {"shape": "s", "position": [0.02, 0.02, 0.025]}]},
     "numerics": {"dt": 0.001, "steps": 10}
   })");
-  s["particles"]["shapes"] =
-      json::array({{{"name", "s"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.005}}});
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("s", "sphere", 0.005);
   s["particles"]["bodies"][0]["position"][2] = z0;
   s["particles"]["bodies"][1]["position"][2] = z1;
   return s;
