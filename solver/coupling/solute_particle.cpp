@@ -322,7 +322,7 @@ SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const B
   if (after.size() == 0 || particles.empty()) return total;
   if (!particles.tracks_previous() || particles.x_prev.size() != particles.size())
     throw std::logic_error("SoluteBodyInteraction::apply needs particles.track_previous(true)");
-  const StepBodies bodies(shapes_, before, after);
+  const StepBodies bodies(shapes_, before, after, domain_);
   std::mutex merge;
   std::int64_t failed = -1, non_finite = -1;
   std::uint64_t left[6] = {0, 0, 0, 0, 0, 0};
@@ -369,7 +369,7 @@ SoluteBodyStats SoluteBodyInteraction::apply(SoluteParticles& particles, const B
 std::uint64_t SoluteBodyInteraction::remove_inside(SoluteParticles& particles, const BodyPoses& now,
                                                    SoluteLedger& ledger) const {
   if (now.size() == 0 || particles.empty()) return 0;
-  const StepBodies bodies(shapes_, now, now);
+  const StepBodies bodies(shapes_, now, now, domain_);
   const auto n = static_cast<index_t>(particles.size());
   std::vector<std::uint8_t> inside(particles.size(), 0);
   for_each_chunk(n, [&](index_t begin, index_t end) {
@@ -387,7 +387,8 @@ std::uint64_t SoluteBodyInteraction::remove_inside(SoluteParticles& particles, c
 bool SoluteBodyInteraction::inside_any(const Vec3& x, const BodyPoses& poses) const {
   for (std::size_t b = 0; b < poses.size(); ++b) {
     const Metaball& m = shapes_.at(static_cast<std::size_t>(poses.shape[b]));
-    if (m.value(poses.pose[b].to_body(x)) > 1.0) return true;
+    for (const Vec3& shift : StepBodies::periodic_shifts(m, poses.pose[b], poses.pose[b], domain_))
+      if (m.value(poses.pose[b].to_body(x - shift)) > 1.0) return true;
   }
   return false;
 }

@@ -20,16 +20,50 @@ int cells_along(double v) {
 
 }  // namespace
 
-void SoluteBodyInteraction::StepBodies::build_cells(const BodyPoses& before,
-                                                    const BodyPoses& after) {
+void SoluteBodyInteraction::StepBodies::unwrap_to(Vec3& x, const Vec3& reference,
+                                                  const SoluteDomain& domain) {
+  for (int a = 0; a < 3; ++a) {
+    if (!domain.periodic(a)) continue;
+    const double length = domain.hi[a] - domain.lo[a];
+    if (x[a] - reference[a] > 0.5 * length) x[a] -= length;
+    if (reference[a] - x[a] > 0.5 * length) x[a] += length;
+  }
+}
+
+std::vector<Vec3> SoluteBodyInteraction::StepBodies::periodic_shifts(const Metaball& m,
+                                                                     const Pose& at_t,
+                                                                     const Pose& at_next,
+                                                                     const SoluteDomain& domain) {
+  const Vec3 c0 = at_t.to_world(m.bounding_centre()), c1 = at_next.to_world(m.bounding_centre());
+  const Vec3 centre = 0.5 * (c0 + c1);
+  const double radius = m.bounding_radius() + 0.5 * (c1 - c0).norm();
+  std::vector<Vec3> shifts = {Vec3::Zero()};
+  for (int a = 0; a < 3; ++a) {
+    if (!domain.periodic(a)) continue;
+    const double length = domain.hi[a] - domain.lo[a];
+    std::vector<double> along;
+    if (centre[a] - radius < domain.lo[a]) along.push_back(length);    // reaches below lo
+    if (centre[a] + radius >= domain.hi[a]) along.push_back(-length);  // reaches above hi
+    const std::size_t existing = shifts.size();
+    for (double d : along)
+      for (std::size_t k = 0; k < existing; ++k) {
+        Vec3 s = shifts[k];
+        s[a] += d;
+        shifts.push_back(s);
+      }
+  }
+  return shifts;
+}
+
+void SoluteBodyInteraction::StepBodies::build_cells() {
   const std::size_t n = size();
   std::vector<Vec3> centre(n);
   std::vector<double> radius(n);
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
   double cell = 0.0;
   for (std::size_t b = 0; b < n; ++b) {
-    const Vec3 c0 = before.pose[b].to_world(shape(b).bounding_centre());
-    const Vec3 c1 = after.pose[b].to_world(shape(b).bounding_centre());
+    const Vec3 c0 = before_[b].world(shape(b).bounding_centre());
+    const Vec3 c1 = after_[b].world(shape(b).bounding_centre());
     centre[b] = 0.5 * (c0 + c1);
     radius[b] = shape(b).bounding_radius() + 0.5 * (c1 - c0).norm();
     lo = lo.cwiseMin(centre[b] - Vec3::Constant(radius[b]));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/coupling/solute_particle.hpp"
+#include "solver/rwm/solute_domain.hpp"
 
 namespace rwmi::coupling {
 
@@ -42,21 +43,40 @@ constexpr double kNearMargin = 1e-3;
 
 class SoluteBodyInteraction::StepBodies {
  public:
-  StepBodies(const std::vector<Metaball>& shapes, const BodyPoses& before, const BodyPoses& after)
+  // On periodic axes of `domain` the pose at t + dt is first unwrapped to the image nearest the
+  // pose at t (the DEM wraps positions into the box), and a body whose covering sphere reaches
+  // over a periodic face is entered once more for each periodic image that reaches into the box,
+  // so the solute on the far side of the face meets it. Entries are ordered body by body, the
+  // body itself first, so "the first body containing x" stays deterministic.
+  StepBodies(const std::vector<Metaball>& shapes, const BodyPoses& before, const BodyPoses& after,
+             const SoluteDomain& domain)
       : shapes_(shapes) {
     const std::size_t n = after.size();
-    before_.reserve(n);
-    after_.reserve(n);
-    shape_.reserve(n);
     for (std::size_t b = 0; b < n; ++b) {
-      before_.push_back(frame_of(before.pose[b]));
-      after_.push_back(frame_of(after.pose[b]));
-      shape_.push_back(&shapes.at(static_cast<std::size_t>(after.shape[b])));
-      moved_.push_back(before.pose[b].position != after.pose[b].position ||
-                       before.pose[b].orientation.coeffs() != after.pose[b].orientation.coeffs());
+      const Metaball& m = shapes.at(static_cast<std::size_t>(after.shape[b]));
+      Pose at_t = before.pose[b], at_next = after.pose[b];
+      unwrap_to(at_next.position, at_t.position, domain);
+      const bool moved = at_t.position != at_next.position ||
+                         at_t.orientation.coeffs() != at_next.orientation.coeffs();
+      for (const Vec3& shift : periodic_shifts(m, at_t, at_next, domain)) {
+        Pose a = at_t, c = at_next;
+        a.position += shift;
+        c.position += shift;
+        before_.push_back(frame_of(a));
+        after_.push_back(frame_of(c));
+        shape_.push_back(&m);
+        moved_.push_back(moved);
+      }
     }
-    build_cells(before, after);
+    build_cells();
   }
+
+  // x moved to its periodic image nearest `reference` on the periodic axes.
+  static void unwrap_to(Vec3& x, const Vec3& reference, const SoluteDomain& domain);
+  // Zero, then the shifts by +-L per periodic axis (and their combinations) that bring the
+  // body's covering sphere of both poses back into the box.
+  static std::vector<Vec3> periodic_shifts(const Metaball& m, const Pose& at_t, const Pose& at_next,
+                                           const SoluteDomain& domain);
 
   std::size_t size() const { return shape_.size(); }
   const Metaball& shape(std::size_t b) const { return *shape_[b]; }
@@ -107,7 +127,7 @@ class SoluteBodyInteraction::StepBodies {
   }
 
  private:
-  void build_cells(const BodyPoses& before, const BodyPoses& after);
+  void build_cells();
   void build_near_grid(const std::vector<Vec3>& centre, const std::vector<double>& radius,
                        const Vec3& lo, const Vec3& hi, double cell);
 

@@ -236,6 +236,61 @@ TEST(SoluteParticle, NoSoluteLeftInsideBodies) {
   EXPECT_EQ(ledger.present, p.size());
 }
 
+// (d') A body straddling a periodic face, moving across it and wrapped by the DEM between the
+// two poses: the solute on the far side of the face meets its periodic image. Checked against
+// the sphere's analytic inside test |x - c - kL| < 1 for the images k = -1, 0, 1 along x.
+TEST(SoluteParticle, BodiesAcrossAPeriodicFaceMeetTheSoluteBeyondIt) {
+  const std::vector<Metaball> shapes = {sphere(1.0)};
+  const SoluteDomain box = make_box_domain(Vec3(0, -3, -3), Vec3(6, 3, 3), FaceBoundary::kPeriodic);
+  const SoluteBodyInteraction interaction(shapes, box, params(0.01, 1.0));
+  // Centre at x = 5.9 at t, at 6.2 (stored wrapped, 0.2) at t + dt.
+  const BodyPoses before = poses_at({Vec3(5.9, 0, 0)}), after = poses_at({Vec3(0.2, 0, 0)});
+  auto inside_sphere = [](const Vec3& x, const Vec3& c) {
+    for (int k = -1; k <= 1; ++k)
+      if ((x - c - Vec3(6.0 * k, 0, 0)).norm() < 1.0) return true;
+    return false;
+  };
+  // A cloud in the slab x in [0, 1.4) (beyond the face from the centre at t) and x in [4.6, 6),
+  // outside the body at t, each walked by N(0, 0.1^2) steps.
+  SoluteParticles p;
+  for (std::size_t i = 0; i < 20000; ++i) {
+    const auto w = philox_words(13, i, 0);
+    const double u = unit_closed_open(w[0]) * 2.8;
+    const Vec3 x(u < 1.4 ? u : u + 3.2, 2.4 * unit_closed_open(w[1]) - 1.2,
+                 2.4 * unit_closed_open(w[2]) - 1.2);
+    if (!inside_sphere(x, Vec3(5.9, 0, 0))) p.push_back(x, i);
+  }
+  SoluteLedger ledger = ledger_for(p);
+  p.track_previous(true);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto z = counter_normals3(13, p.id[i], 1);
+    Vec3 x = p.position(i) + 0.1 * Vec3(z[0], z[1], z[2]);
+    x.x() = x.x() < 0 ? x.x() + 6.0 : (x.x() >= 6.0 ? x.x() - 6.0 : x.x());  // the walk's wrap
+    p.x[i] = x.x();
+    p.y[i] = x.y();
+    p.z[i] = x.z();
+  }
+  const SoluteBodyStats st = interaction.apply(p, before, after, 1, ledger);
+  EXPECT_GT(st.inside_inside, 100u);  // swept by the image's motion across the face
+  EXPECT_GT(st.outside_inside, 10u);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    inside += inside_sphere(p.position(i), Vec3(0.2, 0, 0));
+    ASSERT_EQ(interaction.inside_any(p.position(i), after),
+              inside_sphere(p.position(i), Vec3(0.2, 0, 0)))
+        << "particle " << p.id[i] << " at " << p.position(i).transpose();
+  }
+  EXPECT_EQ(inside, 0u);
+  EXPECT_TRUE(ledger.balanced());
+  // remove_inside sees the image too.
+  SoluteParticles q;
+  q.push_back(Vec3(0.5, 0, 0), 0);  // inside the image of the body at 5.9 (|0.5 + 6 - 5.9| < 1)
+  q.push_back(Vec3(3.0, 0, 0), 1);  // far from both
+  SoluteLedger lq = ledger_for(q);
+  EXPECT_EQ(interaction.remove_inside(q, before, lq), 1u);
+  EXPECT_EQ(q.size(), 1u);
+}
+
 // (e) 1 vs 2 threads: bit-identical positions and counts (>= 100000 particles so that the
 // parallel loop splits).
 TEST(SoluteParticle, ThreadCountBitIdentical) {

@@ -31,15 +31,31 @@ inline nlohmann::json one_shape(const std::string& name, const std::string& file
         {"equivalent_radius", radius}}});
 }
 
-// Solute particles strictly inside a body (f > 1, Eq. 3) at the bodies' current poses.
+// Solute particles strictly inside a body (f > 1, Eq. 3) at the bodies' current poses, the
+// bodies' periodic images included (each body and its images by -L, 0, +L on periodic axes).
 inline std::size_t solute_inside_bodies(const Simulation& sim, const Scene& scene) {
   const coupling::BodyPoses poses = sim.body_poses();
   const SoluteParticles& p = sim.solutes();
+  const DomainConfig& d = scene.domain;
+  std::vector<Vec3> shifts;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const int step[3] = {i, j, k};
+        Vec3 s = Vec3::Zero();
+        bool valid = true;
+        for (int a = 0; a < 3; ++a) {
+          valid = valid && (step[a] == 0 || d.faces[2 * a] == FaceBoundary::kPeriodic);
+          s[a] = step[a] * (d.max[a] - d.min[a]);
+        }
+        if (valid) shifts.push_back(s);
+      }
   std::size_t inside = 0;
   for (std::size_t b = 0; b < poses.pose.size(); ++b) {
     const Metaball& shape = scene.bodies.shapes[poses.shape[b]].shape;
     for (std::size_t i = 0; i < p.size(); ++i)
-      inside += shape.value(poses.pose[b].to_body(Vec3(p.x[i], p.y[i], p.z[i]))) > 1.0;
+      for (const Vec3& s : shifts)
+        inside += shape.value(poses.pose[b].to_body(Vec3(p.x[i], p.y[i], p.z[i]) + s)) > 1.0;
   }
   return inside;
 }
