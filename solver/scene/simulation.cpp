@@ -153,7 +153,30 @@ void Simulation::step_fluid() {
   fluid_->step();  // NumericalError (exit 3) from the guard
   // The velocity the kernel wrote while colliding, i.e. that of the state at t: Eq. 2's explicit
   // step for the solute stage (the sampler only wraps the solver's arrays).
-  if (scene_.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
+  if (!scene_.solute.enabled) return;
+  sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
+  if (scene_.numerics.solute_every > 1) keep_walk_velocity();
+}
+
+// With numerics.solute_every = k the walk steps from t_m to t_{m+k} on step m + k - 1 with the
+// flow of t_m -- the explicit step of Eq. 9 at dt_s = k dt, as for k = 1: positions, flow and
+// body poses all of t_m. (The flow of a later step sampled at the positions of t_m would see
+// a moving body's surface where it is not yet, or no longer.) The field of t_m is copied here.
+void Simulation::keep_walk_velocity() {
+  if (step_ % scene_.numerics.solute_every != 0) return;
+  auto field = std::get<LatticeVelocityFieldF>(sampler_);
+  const float* from[3] = {field.ux, field.uy, field.uz};
+  const auto n = static_cast<std::size_t>(grid_.n[0]) * grid_.n[1] * grid_.n[2];
+  for (int a = 0; a < 3; ++a) {
+    walk_velocity_[a].resize(n);
+    float* to = walk_velocity_[a].data();
+    const float* src = from[a];
+    for_each_cell(static_cast<index_t>(n), [=](index_t i) { to[i] = src[i]; });
+  }
+  field.ux = walk_velocity_[0].data();
+  field.uy = walk_velocity_[1].data();
+  field.uz = walk_velocity_[2].data();
+  walk_sampler_ = field;
 }
 
 // The momentum exchange over each body's links in the step just taken (paper §2.4.3), held as
@@ -209,15 +232,16 @@ void Simulation::update_moving_boundaries() {
   fluid_body_totals_.add(fluid_bodies_->stats());
 }
 
-// With numerics.solute_every = k the walk steps from t_{n+1-k} to t_{n+1} on every k-th step,
-// sampling the flow at t_n (the midpoint of that interval for k = 2); its random numbers are
-// keyed by the walk's own step index.
+// With numerics.solute_every = k the walk steps from t_{n+1-k} to t_{n+1} on every k-th step
+// with the flow of t_{n+1-k} (keep_walk_velocity); its random numbers are keyed by the walk's
+// own step index.
 void Simulation::step_solute() {
   const long long k = scene_.numerics.solute_every;
   if ((step_ + 1) % k != 0) return;
   solute_steps_ += static_cast<double>(solutes_.size());
   const auto step = static_cast<std::uint64_t>(step_ / k);
-  random_walk_step(solutes_, sampler_, domain_, walk_, step, ledger_);
+  const bool kept = fluid_ && k > 1;
+  random_walk_step(solutes_, kept ? walk_sampler_ : sampler_, domain_, walk_, step, ledger_);
   if (solute_bodies_)
     solute_body_stats_.add(
         solute_bodies_->apply(solutes_, poses_before_, body_poses(), step, ledger_));

@@ -10,6 +10,7 @@
 // A stage runs only when the scene needs it (no lbm for a prescribed flow, no dem without
 // bodies, no solute step without solute) and times itself into one table. Outputs and
 // observers (stage 6) are driven by run_scene (solver/scene/run.hpp).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -94,6 +95,7 @@ class Simulation {
   void inject_sources();
   void setup_solute_bodies();
   void setup_fluid_bodies();
+  void keep_walk_velocity();
   void check_solutes() const;
   void check_bodies(long long step) const;
   [[noreturn]] void throw_failed_solve(const dem::ContactStats& st) const;
@@ -102,6 +104,10 @@ class Simulation {
   SoluteDomain domain_;
   NodeGrid grid_;
   VelocitySampler sampler_;
+  // numerics.solute_every > 1 with the LBM: the lattice velocity at the start of the walk's
+  // interval, kept for its step (the kernel's field is rewritten every lattice step).
+  std::array<std::vector<float>, 3> walk_velocity_;
+  VelocitySampler walk_sampler_;
   std::unique_ptr<lbm::LbmSolver> fluid_;
   std::unique_ptr<dem::DemSystem> dem_;
   BodyTotals body_totals_;
