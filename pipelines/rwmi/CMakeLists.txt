@@ -14,7 +14,7 @@ configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cp
 add_executable(rwmi main.cpp scene_input.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   ${RWMI_COMMAND_SOURCES})
 target_link_libraries(rwmi PRIVATE rwmi_options CLI11::CLI11)
-foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis)
+foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis study)
   if(TARGET rwmi_${lib})
     target_link_libraries(rwmi PRIVATE rwmi::${lib})
   endif()

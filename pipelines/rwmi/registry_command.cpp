@@ -11,6 +11,7 @@ void register_image_command(CLI::App& app, CommandStatus& status);
 void register_movie_command(CLI::App& app, CommandStatus& status);
 void register_panel_command(CLI::App& app, CommandStatus& status);
 void register_chart_command(CLI::App& app, CommandStatus& status);
+void register_study_command(CLI::App& app, CommandStatus& status);
 
 void register_commands(CLI::App& app, CommandStatus& status) {
   register_run_command(app, status);
@@ -20,6 +21,7 @@ void register_commands(CLI::App& app, CommandStatus& status) {
   register_movie_command(app, status);
   register_panel_command(app, status);
   register_chart_command(app, status);
+  register_study_command(app, status);
 }
 
 }  // namespace rwmi

@@ -10,7 +10,8 @@
 
 namespace rwmi::dem {
 
-// dilation_radius = R_s [same length unit as the shape].
+// dilation_radius = R_s [same length unit as the shape]. Throws InputError when the fitted core,
+// dilated, deviates from the target by more than 0.1 R_eq (R_s too large for the shape).
 ContactShape contact_shape_from_metaball(const Metaball& target, double dilation_radius);
 
 // Reads a shape file (solver/shape/shape_file.hpp), scales it so that its volume-equivalent radius

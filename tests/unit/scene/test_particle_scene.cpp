@@ -192,6 +192,7 @@ TEST(ParticleScene, TightBoundingRadiusBoundsTheShapes) {
       json scene = particle_scene();
       scene["particles"]["shapes"][1]["file"] = shape_file(name);
       scene["domain"]["max"] = {0.1, 0.1, 0.2};
+      if (std::string(name) == "D") scene["particles"]["dilation_fraction"] = 0.1;  // flat stone
       return build_scene(scene, ".");
     }();
     const dem::ContactShape& c = s.bodies.shapes[1].contact;

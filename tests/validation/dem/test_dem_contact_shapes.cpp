@@ -13,6 +13,7 @@
 #include <limits>
 #include <random>
 
+#include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/dem/contact_geometry.hpp"
 #include "solver/dem/contact_shape_metaball.hpp"
@@ -21,14 +22,19 @@
 namespace rwmi::dem {
 namespace {
 
+double dilation_fraction(const std::string& name) {
+  return name == "D" ? 0.1 : 0.2;
+}
+
 std::vector<ContactShape> shipped_shapes() {
   static std::vector<ContactShape> shapes = [] {
     std::vector<ContactShape> s;
     for (const char* name : {"A", "B", "C", "D"}) {
       const std::string path = std::string(RWMI_SOURCE_DIR) + "/data/particles/" + name + ".json";
       if (!std::filesystem::exists(path)) continue;
-      // Unit equivalent radius, R_s = 0.2 (as the demo scene).
-      s.push_back(contact_shape_from_file(path, 1.0, 0.2));
+      // Unit equivalent radius, R_s = 0.2 (as the demo scene); the flat stone D at 0.1 (its
+      // core fit fails at 0.2: docs/shapes.md, particle D).
+      s.push_back(contact_shape_from_file(path, 1.0, dilation_fraction(name)));
     }
     return s;
   }();
@@ -245,9 +251,9 @@ RWMI_TIER_TEST(RWMI_DEM_SUITE, ShapesFromFilesAreIndependentOfTheThreadCount) {
     const std::string path = std::string(RWMI_SOURCE_DIR) + "/data/particles/" + name + ".json";
     if (!std::filesystem::exists(path)) continue;
     set_thread_count(1);
-    const ContactShape one = contact_shape_from_file(path, 1.0, 0.2);
+    const ContactShape one = contact_shape_from_file(path, 1.0, dilation_fraction(name));
     set_thread_count(2);
-    const ContactShape two = contact_shape_from_file(path, 1.0, 0.2);
+    const ContactShape two = contact_shape_from_file(path, 1.0, dilation_fraction(name));
     set_thread_count(0);
     EXPECT_EQ(one.points, two.points) << name;
     EXPECT_EQ(one.weights, two.weights) << name;
@@ -257,6 +263,17 @@ RWMI_TIER_TEST(RWMI_DEM_SUITE, ShapesFromFilesAreIndependentOfTheThreadCount) {
     EXPECT_EQ(one.bounding_radius, two.bounding_radius) << name;
     EXPECT_EQ(one.surface_samples, two.surface_samples) << name;
   }
+}
+
+// A core that does not reproduce its shape is refused (contact_shape_from_metaball: max
+// deviation of the dilated core from the target <= 0.1 R_eq): the flat stone D at R_s = 0.2
+// R_eq (its core fit grows a blob 2.5 R_eq out) but not at 0.1 R_eq, nor A-C at 0.2 R_eq.
+RWMI_TIER_TEST(RWMI_DEM_SUITE, CoreThatMissesTheShapeIsRefused) {
+  const std::string dir = std::string(RWMI_SOURCE_DIR) + "/data/particles/";
+  for (const char* name : {"A", "B", "C"})
+    EXPECT_NO_THROW(contact_shape_from_file(dir + name + ".json", 1.0, 0.2)) << name;
+  EXPECT_NO_THROW(contact_shape_from_file(dir + "D.json", 1.0, 0.1));
+  EXPECT_THROW(contact_shape_from_file(dir + "D.json", 1.0, 0.2), InputError);
 }
 
 }  // namespace

@@ -1,0 +1,125 @@
+// rwmi study ...: the studies of the paper's cases.
+//   rwmi study analyse --shape NAME=DIR1,DIR2,... [--shape ...] --radius R --out DIR
+// analyses finished oscillating-bed runs (paper §4; pipelines/study/oscillator_analysis.hpp):
+// each DIR is one realization folder with profile_z.csv and dispersion.csv; writes table1.csv,
+// table1.md, spearman.csv, spearman.png, sigma_<shape>.csv and sigma_<shape>.png into DIR.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pipelines/rwmi/commands.hpp"
+#include "pipelines/study/csv_table.hpp"
+#include "pipelines/study/oscillator_analysis.hpp"
+
+namespace rwmi {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct AnalyseArguments {
+  std::vector<std::string> shapes;       // NAME=DIR1,DIR2,...
+  std::vector<std::string> shape_files;  // NAME=PATH
+  std::string shapes_dir, out;
+  double radius = 0.0, feature_radius = 5.0, noise_factor = 1.5;
+  bool no_charts = false;
+};
+
+std::pair<std::string, std::string> name_and_value(const std::string& item, const char* key,
+                                                   const char* what) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+    throw InputError(key, item, std::string("NAME=") + what);
+  return {item.substr(0, eq), item.substr(eq + 1)};
+}
+
+study::OscillatorAnalysisInput analysis_input(const AnalyseArguments& a) {
+  std::map<std::string, fs::path> files;
+  for (const auto& item : a.shape_files) {
+    const auto [name, path] = name_and_value(item, "--shape-file", "PATH");
+    files[name] = path;
+  }
+  const fs::path dir =
+      a.shapes_dir.empty() ? study::default_particles_dir() : fs::path(a.shapes_dir);
+  study::OscillatorAnalysisInput in;
+  for (const auto& item : a.shapes) {
+    const auto [name, folders] = name_and_value(item, "--shape", "DIR1,DIR2,...");
+    study::ShapeRuns runs;
+    runs.name = name;
+    runs.shape_file = files.count(name) ? files[name] : dir / (name + ".json");
+    for (const auto& folder : study::split_csv_line(folders))
+      if (!folder.empty()) runs.realizations.push_back(folder);
+    if (!fs::is_regular_file(runs.shape_file))
+      throw InputError("shape file of " + name, runs.shape_file.string(),
+                       "an existing metaball shape file (--shape-file NAME=PATH or --shapes-dir)");
+    in.shapes.push_back(runs);
+  }
+  for (const auto& [name, path] : files) {
+    bool used = false;
+    for (const auto& s : in.shapes) used = used || s.name == name;
+    if (!used)
+      throw InputError("--shape-file", name + "=" + path.string(), "a NAME given by --shape");
+  }
+  in.radius = a.radius;
+  in.feature_radius = a.feature_radius;
+  in.out_dir = a.out;
+  in.linear_range.noise_factor = a.noise_factor;
+  in.charts = !a.no_charts;
+  return in;
+}
+
+int analyse(const AnalyseArguments& a) {
+  if (!(a.noise_factor >= 1.0 && a.noise_factor <= 100.0))
+    throw InputError("--noise-factor", format_number(a.noise_factor), "[1, 100]");
+  const study::OscillatorAnalysis r = study::analyse_oscillator(analysis_input(a));
+  std::printf("%-8s %8s %8s %8s %8s %9s %12s %10s %10s %8s  %s\n", "shape", "phi", "C_c", "D_ns",
+              "CSF", "A_m", "D_alpha", "K", "U_slip", "solid", "fit range [s]");
+  for (const auto& row : r.table) {
+    const auto& d = row.dispersion;
+    std::printf("%-8s %8.4f %8.4f %8.4f %8.4f %9.3f %12.5g %10.4g %10.4g %8.4f  %.4g-%.4g\n",
+                row.shape.c_str(), row.features.sphericity, row.features.circularity,
+                row.features.dns, row.features.csf, row.features.max_projected_area, d.D_alpha, d.K,
+                d.slip.eq39, d.slip.phi, d.sigma[d.range.fit.first].time,
+                d.sigma[d.range.fit.last].time);
+  }
+  std::printf("wrote %s/{table1.csv,table1.md,spearman.csv%s,sigma_<shape>.csv%s}\n", a.out.c_str(),
+              a.no_charts ? "" : ",spearman.png", a.no_charts ? "" : ",sigma_<shape>.png");
+  return kExitOk;
+}
+
+void register_analyse(CLI::App& study, CommandStatus& status) {
+  auto args = std::make_shared<AnalyseArguments>();
+  CLI::App* cmd = study.add_subcommand(
+      "analyse", "dispersion analysis of finished oscillating-bed runs (paper §4, Table 1)");
+  cmd->add_option("--shape", args->shapes,
+                  "NAME=DIR1,DIR2,...: a shape and its realization folders (profile_z.csv, "
+                  "dispersion.csv); repeatable")
+      ->required();
+  cmd->add_option("--shape-file", args->shape_files,
+                  "NAME=PATH: the shape file of NAME (default: SHAPES_DIR/NAME.json); repeatable");
+  cmd->add_option("--shapes-dir", args->shapes_dir,
+                  "folder of NAME.json (default: data/particles)");
+  cmd->add_option("--radius", args->radius, "volume-equivalent radius R of the bodies [m]")
+      ->required();
+  cmd->add_option("--feature-radius", args->feature_radius,
+                  "equivalent radius at which the shape features are computed (default 5, the "
+                  "paper's 5 lattice units)");
+  cmd->add_option("--noise-factor", args->noise_factor,
+                  "linear-range rule: the fit range is the longest tail whose line fits within "
+                  "this factor times the rms residual of the last 20 % (default 1.5)");
+  cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_flag("--no-charts", args->no_charts, "skip the PNG figures");
+  cmd->callback(
+      [args, &status]() { run_reporting_errors(status, [&] { return analyse(*args); }); });
+}
+
+}  // namespace
+
+void register_study_command(CLI::App& app, CommandStatus& status) {
+  CLI::App* study = app.add_subcommand("study", "studies of the paper's cases");
+  study->require_subcommand(1);
+  register_analyse(*study, status);
+}
+
+}  // namespace rwmi
