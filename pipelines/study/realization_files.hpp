@@ -1,8 +1,8 @@
 #pragma once
 // The two per-realization files of the oscillating-bed runs (paper §4), written by the run's
 // observer and read by the analysis. One folder per realization:
-//   profile_z.csv    step,time,z,mass: one row per output step per lattice z-layer (layer
-//                    centre z [m], solute mass in the layer [kg]).
+//   profile_z.csv    step,time,z,mass: one row per output step per lattice z-layer, every
+//                    layer at every step (layer centre z [m], solute mass in the layer [kg]).
 //   dispersion.csv   step,time,u_fluid,u_particle,solid_fraction,solute_mass,fluid_mass_change:
 //                    one row per output step; u_fluid = fluid velocity along the oscillation
 //                    direction averaged over the liquid volume, u_particle = body velocity along

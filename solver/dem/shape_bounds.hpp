@@ -1,9 +1,9 @@
 #pragma once
 // A tight bounding radius for a sphero-metaball. finish_contact_shape's bound
 // max_i |x_i| + sqrt(n k_i) + R_s is rigorous but loose for cores of many points (the n in it):
-// for the 27-point bunny (particle D) it is 16.8 mm where the particle reaches 14.5 mm. The
-// broad phase, the clearance budget and the critical time step all scale with it, so a loose
-// bound costs candidate pairs, pour space and DEM steps.
+// for the 27-point bunny core (the former particle D) it is 16.8 mm where the particle reaches
+// 14.5 mm. The broad phase, the clearance budget and the critical time step all scale with it,
+// so a loose bound costs candidate pairs, pour space and DEM steps.
 //
 // The sampled bound: along `rays` directions (a Fibonacci sphere) the outermost crossing of
 // the core surface f = 1 is found (samples from the rigorous bound inwards, then bisection),

@@ -1,6 +1,7 @@
 // Metaball-Imaging: a synthetic metaball mesh is recovered, and the Stanford bunny (real scan,
 // data/meshes/bunny.ply) is reconstructed with <= 40 control points to a mean surface error
-// <= 2% of the volume-equivalent diameter and a volume error <= 3% (issue acceptance).
+// <= 2% of the volume-equivalent diameter and a volume error <= 3% (issue acceptance); the
+// scanned stone E34 (data/meshes/E34.ply) gives particle D with 16 points.
 #include <gtest/gtest.h>
 #include <vtkPolyData.h>
 
@@ -63,6 +64,22 @@ TEST(MetaballImaging, StanfordBunnyWithEightPointsKeepsItsVolume) {
   // The volume correction bisects the weight factor to 30 halvings on the coarse quadrature
   // (~1e-3); 3% is the issue's volume tolerance.
   EXPECT_LE(r.volume_error(), 0.03);
+}
+
+TEST(MetaballImaging, ScannedStoneE34IsParticleD) {
+  // data/particles/D.json is `rwmi image data/meshes/E34.ply --points 16 --radius 5` (default
+  // 3000 samples): 16 points kept, mean 1.34 %, max 5.88 %, volume 0.08 % (docs/shapes.md).
+  const auto closed = repair_surface_mesh(
+      read_surface_mesh(std::string(RWMI_DATA_DIR) + "/meshes/E34.ply"), nullptr);
+  ImagingOptions opt;
+  opt.control_points = 16;
+  const ImagingResult r = metaball_imaging(closed, opt);
+  std::printf("stone E34, 16 requested: %zu points  mean %.3f%%  max %.3f%%  volume %.3f%%\n",
+              r.shape.size(), 100 * r.mean_distance, 100 * r.max_distance, 100 * r.volume_error());
+  EXPECT_EQ(r.shape.size(), 16u);
+  EXPECT_LE(r.mean_distance, 0.015);
+  EXPECT_LE(r.max_distance, 0.07);
+  EXPECT_LE(r.volume_error(), 0.005);
 }
 
 }  // namespace

@@ -87,9 +87,12 @@ TEST(ShapeFeatures, ParticleCReproducesTable1) {
 TEST(ShapeFeatures, ParticleDIsRealistic) {
   const ShapeFeatures f = features_of("D");
   EXPECT_NEAR(f.volume, 4.0 / 3.0 * kPi * 125.0, 2e-3 * 523.6);
-  // A scanned shape is less spherical than A–C (Table 1 D: 0.91, 0.97, 0.81, 0.51, 118.49).
+  // The scanned stone E34 (16 points) is less spherical than A–C and flatter than the paper's D
+  // (Table 1 D: 0.91, 0.97, 0.81, 0.51, 118.49; measured 0.766, 0.893, 0.745, 0.506, 141.5),
+  // with the paper's Corey shape factor: the flatness E34 was chosen for.
   EXPECT_LT(f.sphericity, 0.97);
   EXPECT_GT(f.max_projected_area, 85.0);
+  EXPECT_NEAR(f.csf, 0.51, 0.02);
 }
 
 }  // namespace

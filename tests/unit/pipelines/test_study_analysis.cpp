@@ -197,6 +197,29 @@ TEST(StudyFiles, RealizationsWithDifferentStepsAreRefusedByName) {
   EXPECT_THROW(read_profile_z(dir / "c"), rwmi::InputError);
 }
 
+TEST(StudyFiles, WrittenFilesReadBack) {
+  const fs::path dir = rwmi_testing::unique_temp_dir("rwmi_study_io");
+  std::vector<ProfileFrame> frames = {{0, 0.0, {0.0005, 0.0015}, {1.5e-7, 0.0}},
+                                      {20, 0.125, {0.0005, 0.0015}, {1e-7, 5e-8}}};
+  write_profile_z(dir, frames);
+  const std::vector<ProfileFrame> back = read_profile_z(dir);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].step, 20);
+  EXPECT_EQ(back[1].time, 0.125);
+  EXPECT_EQ(back[1].z, frames[1].z);
+  EXPECT_EQ(back[1].mass, frames[1].mass);
+  DispersionSeries d{{0, 20},     {0.0, 0.125},     {0.1, -0.2},  {0.3, 0.4},
+                     {0.1, 0.11}, {1.5e-7, 1.5e-7}, {0.0, -1e-12}};
+  write_dispersion(dir, d);
+  const DispersionSeries e = read_dispersion(dir);
+  EXPECT_EQ(e.step, d.step);
+  EXPECT_EQ(e.u_fluid, d.u_fluid);
+  EXPECT_EQ(e.fluid_mass_change, d.fluid_mass_change);
+  EXPECT_EQ(std::string(kDispersionHeader),
+            "step,time,u_fluid,u_particle,solid_fraction,solute_mass,fluid_mass_change");
+  EXPECT_EQ(std::string(kProfileHeader), "step,time,z,mass");
+}
+
 TEST(StudyDispersion, SlipVelocityOfAnOscillatingBed) {
   // u_p = 0.02 sin(ωt), u = 0.015 sin(ωt − 0.3): amplitudes 0.02 and 0.015, so Eq. 39 (as the
   // paper simplifies it, magnitudes) gives 0.005; the rms of u − u_p over whole periods is
