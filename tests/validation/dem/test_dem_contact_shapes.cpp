@@ -76,8 +76,20 @@ Result check_poses(int poses, unsigned seed) {
     b1.update();
     c = metaball_pair_contact(b0.view(), b0.shape.dilation, b1.view(), b1.shape.dilation, scale,
                               nullptr);
-    const reference::Reference ref = reference::brute_force(
-        b0.view(), b0.shape.core_scale() + 0.1, b1.view(), b1.shape.core_scale() + 0.1, 1500);
+    reference::Reference ref = reference::brute_force(b0.view(), b0.shape.core_scale() + 0.1,
+                                                      b1.view(), b1.shape.core_scale() + 0.1, 1500);
+    // The solver's closest points lie on both core surfaces, so its gap bounds the true distance
+    // from above, as every reference sample pair does: a reference farther than that (beyond its
+    // refinement error, < 1e-8 R) has missed the closest region. That happens where two flat
+    // faces of the 16-point stone D nearly conform (1 of 3000 full-tier poses, 2.9e-5 R
+    // farther, normal 0.015 off; 3000 directions find the solver's pair): sample twice as
+    // densely then.
+    const bool on_surfaces = std::abs(core_value(b0.view(), c.a) - 1.0) < 1e-6 &&
+                             std::abs(core_value(b1.view(), c.b) - 1.0) < 1e-6;
+    if (c.status != ContactStatus::kFailed && on_surfaces &&
+        c.core_gap < ref.core_distance - 1e-7 * scale)
+      ref = reference::brute_force(b0.view(), b0.shape.core_scale() + 0.1, b1.view(),
+                                   b1.shape.core_scale() + 0.1, 3000);
     if (ref.intersecting) continue;
     ++r.solves;
     r.approximate += c.status == ContactStatus::kApproximate;
