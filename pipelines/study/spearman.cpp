@@ -40,7 +40,15 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b) {
   return sab / std::sqrt(saa * sbb);
 }
 
+namespace {
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+}  // namespace
+
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  // A NaN (e.g. D_alpha of a case without slip) has no rank: the correlation is undefined.
+  if (!all_finite(a) || !all_finite(b)) return std::numeric_limits<double>::quiet_NaN();
   return pearson(average_ranks(a), average_ranks(b));
 }
 

@@ -13,6 +13,7 @@ std::vector<double> average_ranks(const std::vector<double>& values);
 // Pearson correlation; NaN when either variable is constant or fewer than 2 values.
 double pearson(const std::vector<double>& a, const std::vector<double>& b);
 
+// NaN when a value is not finite or a variable is constant.
 double spearman(const std::vector<double>& a, const std::vector<double>& b);
 
 // Eq. 45 as printed (valid without ties).

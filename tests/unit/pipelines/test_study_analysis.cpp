@@ -157,6 +157,7 @@ TEST(StudySpearman, HandCheckedTableWithTies) {
   EXPECT_NEAR(spearman(n, {1, 8, 27, 64, 125}), 1.0, 1e-15);
   EXPECT_NEAR(spearman(n, {9, 7, 5, 3, 1}), -1.0, 1e-15);
   EXPECT_TRUE(std::isnan(spearman(n, {2, 2, 2, 2, 2})));
+  EXPECT_TRUE(std::isnan(spearman(n, {1, 2, std::nan(""), 4, 5})));
   const auto m = spearman_matrix({a, b, c});
   EXPECT_EQ(m[0][0], 1.0);
   EXPECT_EQ(m[0][1], m[1][0]);
