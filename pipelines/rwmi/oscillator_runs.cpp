@@ -119,6 +119,7 @@ void measure_run(const scene::Scene& scene, OscillatorRun& run) {
   const double period = scene.bodies.forces.oscillation.period;
   run.stroke = last_period_stroke(s, period > 0 ? period : s.time.empty() ? 0.0 : s.time.back());
   const double radius = scene.bodies.shapes.at(0).equivalent_radius;
+  run.equivalent_radius = radius;
   run.particle_reynolds = run.peak_body_speed * 2.0 * radius / scene.fluid.lbm.viscosity;
   run.lattice_velocity = run.peak_body_speed * scene.numerics.dt / scene.domain.dx;
   const Vec3 size = scene.domain.max - scene.domain.min;

@@ -25,6 +25,7 @@ struct OscillatorRun {
   int realization = 0;
   std::filesystem::path dir;
   std::filesystem::path shape_file;
+  double equivalent_radius = 0.0;  // R of the bodies [m]
   bool reused = false;
   double wall_s = 0.0;  // the run's own wall time (summary.json)
   long long steps = 0;

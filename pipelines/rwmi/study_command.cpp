@@ -1,4 +1,7 @@
 // rwmi study ...: the studies of the paper's cases.
+//   rwmi study oscillator [--quick] [--shapes sphere,A,B,C,D] [--realizations N] [--out DIR]
+// runs (or reuses) the oscillating-bed cases of paper §4 (oscillator_runs.hpp) and analyses
+// them into DIR;
 //   rwmi study analyse --shape NAME=DIR1,DIR2,... [--shape ...] --radius R --out DIR
 // analyses finished oscillating-bed runs (paper §4; pipelines/study/oscillator_analysis.hpp):
 // each DIR is one realization folder with profile_z.csv and dispersion.csv; writes table1.csv,
@@ -6,10 +9,12 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "pipelines/rwmi/commands.hpp"
+#include "pipelines/rwmi/oscillator_runs.hpp"
 #include "pipelines/study/csv_table.hpp"
 #include "pipelines/study/oscillator_analysis.hpp"
 
@@ -69,10 +74,8 @@ study::OscillatorAnalysisInput analysis_input(const AnalyseArguments& a) {
   return in;
 }
 
-int analyse(const AnalyseArguments& a) {
-  if (!(a.noise_factor >= 1.0 && a.noise_factor <= 100.0))
-    throw InputError("--noise-factor", format_number(a.noise_factor), "[1, 100]");
-  const study::OscillatorAnalysis r = study::analyse_oscillator(analysis_input(a));
+// Table 1 on stdout, as in table1.md but one line per shape.
+void print_table(const study::OscillatorAnalysis& r, const std::string& out, bool charts) {
   std::printf("%-8s %8s %8s %8s %8s %9s %12s %10s %10s %8s  %s\n", "shape", "phi", "C_c", "D_ns",
               "CSF", "A_m", "D_alpha", "K", "U_slip", "solid", "fit range [s]");
   for (const auto& row : r.table) {
@@ -83,9 +86,90 @@ int analyse(const AnalyseArguments& a) {
                 d.slip.eq39, d.slip.phi, d.sigma[d.range.fit.first].time,
                 d.sigma[d.range.fit.last].time);
   }
-  std::printf("wrote %s/{table1.csv,table1.md,spearman.csv%s,sigma_<shape>.csv%s}\n", a.out.c_str(),
-              a.no_charts ? "" : ",spearman.png", a.no_charts ? "" : ",sigma_<shape>.png");
+  std::printf("wrote %s/{table1.csv,table1.md,spearman.csv%s,sigma_<shape>.csv%s}\n", out.c_str(),
+              charts ? ",spearman.png" : "", charts ? ",sigma_<shape>.png" : "");
+}
+
+int analyse(const AnalyseArguments& a) {
+  if (!(a.noise_factor >= 1.0 && a.noise_factor <= 100.0))
+    throw InputError("--noise-factor", format_number(a.noise_factor), "[1, 100]");
+  print_table(study::analyse_oscillator(analysis_input(a)), a.out, !a.no_charts);
   return kExitOk;
+}
+
+// --- rwmi study oscillator ---------------------------------------------------------------
+
+struct OscillatorArguments {
+  OscillatorStudyPlan plan;
+  std::string shapes = "sphere,A,B,C,D";
+  int realizations = 0;  // 0: the tier's default (quick 1, full 3)
+  bool no_charts = false;
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+// The runs of each shape, in the order of --shapes, as the analysis' input.
+study::OscillatorAnalysisInput oscillator_input(const std::vector<OscillatorRun>& runs,
+                                                const OscillatorArguments& a) {
+  study::OscillatorAnalysisInput in;
+  for (const std::string& name : a.plan.shapes) {
+    study::ShapeRuns shape;
+    shape.name = name;
+    shape.shape_file = oscillator_shape_file(name);
+    for (const OscillatorRun& r : runs)
+      if (r.shape == name) shape.realizations.push_back(r.dir);
+    in.shapes.push_back(shape);
+  }
+  in.radius = runs.empty() ? 5e-3 : runs.front().equivalent_radius;
+  in.out_dir = a.plan.out;
+  in.charts = !a.no_charts;
+  return in;
+}
+
+int run_oscillator_study(OscillatorArguments& a) {
+  OscillatorStudyPlan& plan = a.plan;
+  plan.shapes = split_list(a.shapes);
+  if (plan.shapes.empty())
+    throw InputError("--shapes", "\"" + a.shapes + "\"", "sphere, A, B, C or D (comma-separated)");
+  for (const std::string& s : plan.shapes) oscillator_shape_file(s);  // names checked first
+  plan.realizations = a.realizations > 0 ? a.realizations : plan.quick ? 1 : 3;
+  const std::vector<OscillatorRun> runs = run_oscillator_cases(plan);
+  write_runs_table(runs, plan.out / "runs.csv");
+  print_table(study::analyse_oscillator(oscillator_input(runs, a)), plan.out.string(),
+              !a.no_charts);
+  return kExitOk;
+}
+
+void register_oscillator(CLI::App& study, CommandStatus& status) {
+  auto args = std::make_shared<OscillatorArguments>();
+  CLI::App* app = study.add_subcommand(
+      "oscillator", "paper section 4: the oscillating particle bed, runs and analysis");
+  app->add_flag("--quick", args->plan.quick,
+                "the reduced case (dx = 2 mm, 5 s, 1 realization per shape)");
+  app->add_option("--shapes", args->shapes, "comma-separated shapes (sphere,A,B,C,D)");
+  app->add_option("--realizations", args->realizations,
+                  "realizations per shape, with other placement and solute seeds (default: "
+                  "quick 1, full 3)")
+      ->check(CLI::Range(1, 1000));
+  app->add_option("--out", args->plan.out,
+                  "study folder: the runs in DIR/runs/<shape>/r<k>, the analysis in DIR");
+  app->add_option("--set", args->plan.overrides,
+                  "override a value of every run's scene, key.path=value; repeatable")
+      ->allow_extra_args(false);
+  app->add_option("--threads", args->plan.threads, "OpenMP threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  app->add_flag("--no-charts", args->no_charts, "skip the PNG figures of the analysis");
+  app->add_flag("--quiet,-q", args->plan.quiet, "print the table and errors only");
+  app->callback([args, &status]() {
+    run_reporting_errors(status, [&] { return run_oscillator_study(*args); });
+  });
 }
 
 void register_analyse(CLI::App& study, CommandStatus& status) {
@@ -119,6 +203,7 @@ void register_analyse(CLI::App& study, CommandStatus& status) {
 void register_study_command(CLI::App& app, CommandStatus& status) {
   CLI::App* study = app.add_subcommand("study", "studies of the paper's cases");
   study->require_subcommand(1);
+  register_oscillator(*study, status);
   register_analyse(*study, status);
 }
 
