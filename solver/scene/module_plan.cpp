@@ -180,6 +180,15 @@ void describe_solute(const Scene& scene, const Units& units, Lines& out) {
   out.push_back("        mass per particle " + format_number(s.mass_per_particle) + " kg, total " +
                 format_number(s.total_mass) + " kg, seed " + std::to_string(s.seed) + ", binning " +
                 binning_name(s.binning));
+  const long long k = scene.numerics.solute_every;
+  if (k > 1) {
+    out.push_back("        the walk steps every " + std::to_string(k) + " steps (dt_s = " +
+                  format_number(scene.numerics.solute_dt()) + " s, numerics.solute_every)");
+    if (scene.bodies.enabled && scene.fluid.model == FlowModel::kLbm)
+      out.push_back(
+          "warning: numerics.solute_every > 1 with bodies moving in the fluid biased the paper "
+          "4 dispersion (sigma -14 % at 2, docs/paper_4.md); use 1 unless checked for this case");
+  }
 }
 
 std::string solute_cloud_text(const OutputConfig& o) {
