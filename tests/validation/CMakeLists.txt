@@ -1,4 +1,4 @@
-foreach(module rwm lbm dem imaging coupling scene fluid_particle)
+foreach(module rwm lbm dem imaging coupling scene fluid_particle pipelines)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,12 @@
+# The paper's §4 study as a process (issue 14): `rwmi study oscillator --quick` for all five
+# shapes, full tier only (minutes).
+if(NOT TARGET rwmi)
+  return()
+endif()
+add_executable(oscillator_study_full test_oscillator_study.cpp)
+target_link_libraries(oscillator_study_full PRIVATE GTest::gtest_main)
+target_compile_definitions(oscillator_study_full PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>")
+target_include_directories(oscillator_study_full PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(oscillator_study_full rwmi)
+gtest_discover_tests(oscillator_study_full PROPERTIES LABELS full TIMEOUT 3600
+  ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" DISCOVERY_TIMEOUT 60)

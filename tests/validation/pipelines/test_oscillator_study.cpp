@@ -1,0 +1,82 @@
+// The paper's §4 study, quick version, end to end (full tier: about 10-15 minutes on 2 cores):
+// `rwmi study oscillator --quick` for the sphere and A-D. Checks the invariants of every run
+// (solute ledger exact, DEM overlaps within the contact bound, fluid mass drift reported and
+// small, the bed moving at the speed the forcing and drag allow) and that the analysis found a
+// growing band with a fit range inside the run for every shape.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/unique_temp_dir.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Rows of a CSV file as maps column -> text.
+std::vector<std::vector<std::pair<std::string, std::string>>> read_csv(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+  std::vector<std::vector<std::pair<std::string, std::string>>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::vector<std::pair<std::string, std::string>> row;
+    std::string c;
+    for (std::size_t k = 0; k < header.size() && std::getline(r, c, ','); ++k)
+      row.emplace_back(header[k], c);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number(const std::vector<std::pair<std::string, std::string>>& row, const std::string& key) {
+  for (const auto& [k, v] : row)
+    if (k == key) return std::stod(v);
+  ADD_FAILURE() << "no column " << key;
+  return 0.0;
+}
+
+TEST(OscillatorStudy, QuickStudyOfAllShapes) {
+  const fs::path out = rwmi_testing::unique_temp_dir("rwmi_oscillator_quick");
+  const std::string command =
+      "'" RWMI_BINARY "' study oscillator --quick -q --out '" + out.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+  const auto runs = read_csv(out / "runs.csv");
+  ASSERT_EQ(runs.size(), 5u);
+  for (const auto& r : runs) {
+    EXPECT_EQ(number(r, "ledger_balanced"), 1.0);
+    // The contact bound of the scene check: m |a| / k_n <= R_s / 2 keeps overlaps below R_s.
+    EXPECT_LT(number(r, "max_overlap_ratio"), 0.5);
+    // The moving bodies' refill minus covered nodes: below 1 % of the fluid's mass.
+    EXPECT_LT(number(r, "max_fluid_mass_change"), 1e-2);
+    // Free-body peak a T / (2 pi) = 0.064 m/s; drag brings the bed to 0.03-0.04 m/s.
+    EXPECT_GT(number(r, "peak_body_speed"), 0.02);
+    EXPECT_LT(number(r, "peak_body_speed"), 0.064);
+  }
+  const auto table = read_csv(out / "table1.csv");
+  ASSERT_EQ(table.size(), 5u);
+  for (const auto& r : table) {
+    EXPECT_GT(number(r, "sigma2_slope"), 0.0);  // the band spreads
+    EXPECT_GT(number(r, "D_alpha"), 0.0);
+    EXPECT_GT(number(r, "fit_first_time"), 0.0);
+    EXPECT_LE(number(r, "fit_last_time"), 5.0 + 1e-9);
+    EXPECT_GE(number(r, "fit_points"), 5.0);
+  }
+  for (const char* f : {"spearman.csv", "spearman.png", "table1.md", "sigma_D.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(fs::exists(out / "runs" / "D" / "r1" / "snapshots" / "frames.csv"));
+}
+
+}  // namespace
