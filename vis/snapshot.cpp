@@ -131,6 +131,19 @@ std::string SnapshotRenderer::write(const Frame& frame) {
                                 [&](const auto& e) { return e.first == frame.step; }),
                  written_.end());
   written_.emplace_back(frame.step, frame.time);
+  write_index();
+  return path;
+}
+
+void SnapshotRenderer::restore_written(std::vector<std::pair<long, double>> written) {
+  written_ = std::move(written);
+  if (!written_.empty()) write_index();
+}
+
+void SnapshotRenderer::write_index() const {
+  namespace fs = std::filesystem;
+  const fs::path dir = snapshot_dir();
+  fs::create_directories(dir);
   const fs::path index = dir / "frames.csv";
   const fs::path temporary = rwmi::unique_temporary_path(index);
   {
@@ -151,7 +164,6 @@ std::string SnapshotRenderer::write(const Frame& frame) {
     }
   }
   fs::rename(temporary, index);
-  return path;
 }
 
 }  // namespace rwmi::vis

@@ -103,8 +103,13 @@ class SnapshotRenderer {
   const void* wrapped_concentration() const;
   double render_seconds() const { return render_seconds_; }  // total time in render()
   long frames_rendered() const { return frames_; }
+  // The frames listed in frames.csv, (step, time); a restart from a checkpoint gives back the
+  // list of the checkpointed run (frames.csv is rewritten with exactly it).
+  const std::vector<std::pair<long, double>>& written() const { return written_; }
+  void restore_written(std::vector<std::pair<long, double>> written);
 
  private:
+  void write_index() const;  // snapshots/frames.csv
   struct Pipeline;
   RenderSettings settings_;
   GridGeometry grid_;

@@ -47,6 +47,27 @@ void SnapshotObserver::observe(const scene::StepView& view) {
   ++frames_;
 }
 
+void SnapshotObserver::save_state(StateWriter& out) const {
+  out.put<std::int64_t>(frames_);
+  const auto& written = renderer_->written();
+  out.put<std::uint64_t>(written.size());
+  for (const auto& [step, time] : written) {
+    out.put<std::int64_t>(step);
+    out.put(time);
+  }
+}
+
+void SnapshotObserver::resume(const scene::StepView& view, StateReader& in) {
+  start(view);
+  frames_ = in.get<std::int64_t>();
+  std::vector<std::pair<long, double>> written(in.get_length(16));
+  for (auto& [step, time] : written) {
+    step = static_cast<long>(in.get<std::int64_t>());
+    time = in.get<double>();
+  }
+  renderer_->restore_written(std::move(written));
+}
+
 void SnapshotObserver::finish(scene::RunSummary& summary) {
   summary.frames += frames_;
   if (frames_ > 0 && settings_.movie)

@@ -23,6 +23,9 @@ class SnapshotObserver final : public scene::Observer {
   bool due(long long step) const override;
   void observe(const scene::StepView& view) override;
   void finish(scene::RunSummary& summary) override;  // the movie, when asked for
+  // Checkpoints: the frame count and the frames.csv list.
+  void save_state(StateWriter& out) const override;
+  void resume(const scene::StepView& view, StateReader& in) override;
 
   long long frames_written() const { return frames_; }
 

@@ -1,5 +1,6 @@
-// rwmi run [SCENE] [--set key.path=value ...] [--out DIR] [--threads N]: runs a scene (the
-// embedded default scene when SCENE is omitted) and writes its outputs.
+// rwmi run [SCENE] [--set key.path=value ...] [--out DIR] [--threads N] [--restart DIR]: runs a
+// scene (the embedded default scene when SCENE is omitted) and writes its outputs, or continues
+// it from its newest checkpoint.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +26,7 @@ struct RunArguments {
   std::string scene;
   std::vector<std::string> overrides;
   std::string out;
+  std::string restart;
   int threads = -1;
   bool quiet = false;
 };
@@ -47,12 +49,29 @@ void prepare_output_dir(const std::filesystem::path& dir) {
   std::filesystem::remove(probe, error);
 }
 
+// --restart DIR: DIR is the checkpointed run's output folder (or its checkpoints/ folder); the
+// continued run writes there. --out, when given too, must name the same folder.
+void restart_options(const RunArguments& args, scene::RunOptions& options) {
+  std::filesystem::path dir = args.restart;
+  if (dir.filename() == "checkpoints") dir = dir.parent_path();
+  if (!std::filesystem::is_directory(dir))
+    throw InputError("--restart", "\"" + args.restart + "\"",
+                     "the output folder of a run written with output.checkpoint");
+  std::error_code error;
+  if (options.out_dir && !std::filesystem::equivalent(*options.out_dir, dir, error))
+    throw InputError("--out", "\"" + args.out + "\"",
+                     "the folder given to --restart (a restart continues the outputs there)");
+  options.out_dir = dir;
+  options.restart_dir = dir;
+}
+
 int run(const RunArguments& args) {
   const scene::Scene scene = load_command_scene(args.scene, args.overrides);
   scene::RunOptions options;
   if (!args.out.empty()) options.out_dir = args.out;
   if (args.threads >= 0) options.threads = args.threads;
   if (args.quiet) options.log = nullptr;
+  if (!args.restart.empty()) restart_options(args, options);
   const std::filesystem::path dir = scene::run_output_dir(scene, options);
   scene::check_memory_fits(scene::make_plan(scene));  // before the folder is created
   prepare_output_dir(dir);
@@ -78,6 +97,9 @@ void register_run_command(CLI::App& app, CommandStatus& status) {
                    "repeatable")
       ->allow_extra_args(false);
   run_app->add_option("--out", args->out, "output folder (overrides output.dir)");
+  run_app->add_option("--restart", args->restart,
+                      "continue from the newest complete checkpoint in this output folder "
+                      "(output.checkpoint); numerics.steps / end_time may be raised");
   run_app
       ->add_option("--threads", args->threads,
                    "OpenMP threads (overrides numerics.threads; "

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "solver/common/pose.hpp"
+#include "solver/common/state_buffer.hpp"
 #include "solver/coupling/bounce_back.hpp"
 #include "solver/lbm/boundary_links.hpp"
 #include "solver/lbm/lbm_solver.hpp"
@@ -107,6 +108,13 @@ class FluidParticleCoupling {
   std::uint64_t mismatches(const BodyKinematics& now) const;
   // Total mass of the fluid nodes, lattice units (a full scan; for output steps).
   double fluid_mass() const;
+
+  // Checkpoints (fluid_particle_checkpoint.cpp): the solid map, each body's solid nodes, the
+  // kinematics and counts of the last update; the links themselves (with the q that warm-starts
+  // the next update) are the lattice's (LbmSolver::save_state). restore_state needs a coupling
+  // built for the same scene (StateError otherwise).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   struct BodyBounds {  // of one shape, shape-file frame

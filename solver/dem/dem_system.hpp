@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "solver/common/pose.hpp"
+#include "solver/common/state_buffer.hpp"
 #include "solver/dem/broad_phase.hpp"
 #include "solver/dem/contact_geometry.hpp"
 #include "solver/dem/contact_law.hpp"
@@ -93,6 +94,12 @@ class DemSystem {
   Pose shape_frame_pose(std::size_t i) const;
   // Kinetic + gravitational potential (relative to the origin) + contact elastic energy.
   double total_energy() const;
+  // Checkpoints (dem_checkpoint.cpp): the bodies (every array, the force accumulators of the
+  // last evaluation included), time, step count, the last step's stats and the contact history
+  // (tangential springs, warm-start points, clearances) of pairs and walls. restore_state needs
+  // a system built from the same scene (same body count and walls; else StateError).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   struct PairHistory {

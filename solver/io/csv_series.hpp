@@ -1,37 +1,44 @@
 #pragma once
 // A CSV time series appended during a run (e.g. bodies.csv): the file is created (truncated)
-// with its header line, then each block of rows is appended and flushed, so that after a crash
-// the file holds every block written so far and at most a partial last line.
-#include <cstdio>
+// with its header line, then each block of rows is appended with one write call, so that after
+// a crash the file holds every block written so far (and, at worst, part of the last one when
+// the process died inside that call). A restart from a checkpoint reopens the file at the
+// length the checkpoint recorded, dropping the rows written after it.
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
+
+#include "solver/common/state_buffer.hpp"
 
 namespace rwmi::io {
 
 class CsvSeries {
  public:
   // Creates `path` with `header` (comma-separated column names, no newline). Throws
-  // std::runtime_error when the file cannot be written.
+  // rwmi::OutputError when the file cannot be written.
   CsvSeries(std::filesystem::path path, const std::string& header);
+  // Continues `path` from a checkpointed state (save_state): the file is cut back to the
+  // recorded length. StateError when the file is shorter than that or cannot be opened.
+  CsvSeries(std::filesystem::path path, StateReader& state);
+  ~CsvSeries();
+  CsvSeries(const CsvSeries&) = delete;
+  CsvSeries& operator=(const CsvSeries&) = delete;
 
-  // Appends `rows` (each a full line without the newline) and flushes.
+  // Appends `rows` (each a full line without the newline) in one write.
   void append(const std::vector<std::string>& rows);
 
   const std::filesystem::path& path() const { return path_; }
   long long rows_written() const { return rows_; }
+  // The bytes and rows written so far.
+  void save_state(StateWriter& out) const;
 
  private:
-  struct Closer {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  void write_line(const std::string& line);
-  void flush();
+  void write_all(const std::string& text);
 
   std::filesystem::path path_;
-  std::unique_ptr<std::FILE, Closer> file_;
+  int fd_ = -1;
   long long rows_ = 0;
+  long long bytes_ = 0;
 };
 
 // Numbers for a CSV cell: the shortest "%.17g" form that reads back as the same double.

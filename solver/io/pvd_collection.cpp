@@ -13,6 +13,28 @@ void PvdCollection::add(double time_s, const std::string& relative_file) {
   write_text_atomically(path_, xml());
 }
 
+void PvdCollection::save_state(StateWriter& out) const {
+  out.put<std::uint64_t>(entries_.size());
+  for (const Entry& entry : entries_) {
+    out.put(entry.time_s);
+    out.put(entry.file);
+  }
+}
+
+void PvdCollection::restore_state(StateReader& in) {
+  entries_.resize(in.get_length(16));
+  for (Entry& entry : entries_) {
+    entry.time_s = in.get<double>();
+    entry.file = in.get_string();
+  }
+  if (!entries_.empty()) {
+    write_text_atomically(path_, xml());
+  } else {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+}
+
 std::string PvdCollection::xml() const {
   std::string text =
       "<?xml version=\"1.0\"?>\n"

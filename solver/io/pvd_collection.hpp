@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/state_buffer.hpp"
+
 namespace rwmi::io {
 
 class PvdCollection {
@@ -22,6 +24,10 @@ class PvdCollection {
   const std::vector<Entry>& entries() const { return entries_; }
   const std::filesystem::path& path() const { return path_; }
   std::string xml() const;
+  // Checkpoints: the entries; restore_state rewrites the file with exactly them (a restart
+  // forgets the entries written after the checkpoint until it writes them again).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   std::filesystem::path path_;

@@ -48,6 +48,8 @@ class LatticeSolver final : public LbmSolver {
   void compute_moments(std::vector<double>& rho,
                        std::array<std::vector<double>, 3>& u) const override;
   void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) override;
+  void save_state(StateWriter& out) const override;  // lattice_checkpoint_impl.hpp
+  void restore_state(StateReader& in) override;
 
  private:
   // A domain-face or solid-flag link (particle links are BoundaryLinks, kept as committed;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "solver/common/parallel.hpp"
+#include "solver/common/state_buffer.hpp"
 #include "solver/lbm/boundary_links.hpp"
 #include "solver/lbm/lattice_storage.hpp"
 #include "solver/lbm/lbm_config.hpp"
@@ -82,6 +83,12 @@ class LbmSolver {
   // Sets each nodes[k] to the equilibrium at density 1 and velocity u[k] (lattice units), in
   // parallel (nodes distinct): the nodes inside a moving body (fluid-particle coupling).
   virtual void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) = 0;
+  // Checkpoints: the evolving state -- the populations as stored (float or double, in their AA
+  // phase), the step count and the particle links as committed -- appended to / read back from
+  // a state buffer. restore_state needs a solver created from the same configuration; a
+  // mismatch (lattice size, precision) throws StateError.
+  virtual void save_state(StateWriter& out) const = 0;
+  virtual void restore_state(StateReader& in) = 0;
   // Density and velocity of node n from its populations (Eqs. 14-15 with Guo's F/2 shift).
   void moments(index_t n, double& rho, Vec3& u) const;
 

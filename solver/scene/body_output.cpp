@@ -106,6 +106,18 @@ BodyOutput::BodyOutput(const fs::path& dir, int width, const std::vector<ShapeMe
       centres_pvd_(dir / "particles.pvd"),
       surfaces_pvd_(dir / "particle_surfaces.pvd") {}
 
+void BodyOutput::save_state(StateWriter& out) const {
+  centres_pvd_.save_state(out);
+  surfaces_pvd_.save_state(out);
+  out.put<std::int64_t>(files_written_);
+}
+
+void BodyOutput::restore_state(StateReader& in) {
+  centres_pvd_.restore_state(in);
+  surfaces_pvd_.restore_state(in);
+  files_written_ = in.get<std::int64_t>();
+}
+
 void BodyOutput::write(long long step, double time_s, const dem::DemSystem& dem) {
   const std::string centres = SceneOutput::series_file("particles", step, width_, "vtp");
   io::write_polydata_vtp(dir_ / centres, body_centres(dem), time_s);

@@ -33,6 +33,9 @@ class BodyOutput {
   BodyOutput(const std::filesystem::path& dir, int width, const std::vector<ShapeMesh>* meshes);
   void write(long long step, double time_s, const dem::DemSystem& dem);
   long long files_written() const { return files_written_; }
+  // Checkpoints: the .pvd lists and the file count (restore rewrites the .pvd files).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   std::filesystem::path dir_;

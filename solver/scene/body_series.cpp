@@ -22,6 +22,9 @@ void add_vector(std::string& row, const Vec3& v) {
 BodySeries::BodySeries(const std::filesystem::path& dir)
     : csv_(dir / "bodies.csv", body_series_header()) {}
 
+BodySeries::BodySeries(const std::filesystem::path& dir, StateReader& state)
+    : csv_(dir / "bodies.csv", state) {}
+
 void BodySeries::write(long long step, double time_s, const dem::RigidBodies& b) {
   std::vector<std::string> rows;
   rows.reserve(b.size());

@@ -21,6 +21,9 @@ class BodySeries {
  public:
   // Creates `dir`/bodies.csv with its header.
   explicit BodySeries(const std::filesystem::path& dir);
+  // Continues `dir`/bodies.csv from a checkpoint (io::CsvSeries).
+  BodySeries(const std::filesystem::path& dir, StateReader& state);
+  void save_state(StateWriter& out) const { csv_.save_state(out); }
   // Appends one row per body for this step.
   void write(long long step, double time_s, const dem::RigidBodies& bodies);
   long long rows_written() const { return csv_.rows_written(); }

@@ -138,10 +138,41 @@ void BoundaryHeightObserver::start(const StepView& view) {
   wall_.restart();
 }
 
+namespace {
+
+// Every field of the report, in one order (all doubles).
+template <class Report, class Fn>
+void for_report_fields(Report& r, Fn&& fn) {
+  for (auto* v : {&r.layer_value, &r.level, &r.initial_height, &r.final_height, &r.final_height_3d,
+                  &r.max_height, &r.approach_max_change, &r.interaction_time, &r.approach_wall_s,
+                  &r.interaction_wall_s, &r.peak_fluid_speed, &r.peak_speed_time,
+                  &r.peak_speed_approach, &r.peak_speed_interaction, &r.longest_axis,
+                  &r.fluid_density, &r.dynamic_viscosity, &r.diffusion, &r.final_body_bottom})
+    fn(*v);
+}
+
+}  // namespace
+
+void BoundaryHeightObserver::save_state(StateWriter& out) const {
+  for_report_fields(report_, [&](double v) { out.put(v); });
+  out.put(last_height_);
+  out.put(wall_before_ + wall_.seconds());
+  csv_->save_state(out);
+}
+
+void BoundaryHeightObserver::resume(const StepView& view, StateReader& in) {
+  (void)view;
+  for_report_fields(report_, [&](double& v) { v = in.get<double>(); });
+  last_height_ = in.get<double>();
+  wall_before_ = in.get<double>();
+  csv_ = std::make_unique<io::CsvSeries>(dir_ / "boundary_height.csv", in);
+  wall_.restart();
+}
+
 void BoundaryHeightObserver::track_stage(const StepView& view, double body_bottom) {
   if (report_.interaction_time < 0 && view.body_count() > 0 && body_bottom <= last_height_) {
     report_.interaction_time = view.time();
-    report_.approach_wall_s = wall_.seconds();
+    report_.approach_wall_s = wall_before_ + wall_.seconds();
   }
 }
 
@@ -184,7 +215,7 @@ void BoundaryHeightObserver::observe(const StepView& view) {
 }
 
 void BoundaryHeightObserver::finish(RunSummary& summary) {
-  const double total = wall_.seconds();
+  const double total = wall_before_ + wall_.seconds();
   if (report_.interaction_time >= 0)
     report_.interaction_wall_s = total - report_.approach_wall_s;
   else

@@ -47,6 +47,8 @@ class BoundaryHeightObserver : public Observer {
   bool due(long long step) const override { return step >= 0; }  // every step
   void observe(const StepView& view) override;
   void finish(RunSummary& summary) override;
+  void save_state(StateWriter& out) const override;  // the report, the csv, the wall time
+  void resume(const StepView& view, StateReader& in) override;
   const BoundaryReport& report() const { return report_; }
 
  private:
@@ -60,6 +62,7 @@ class BoundaryHeightObserver : public Observer {
   BoundaryReport report_;
   double last_height_ = 0.0;
   Stopwatch wall_;
+  double wall_before_ = 0.0;  // wall time of the run before a restart [s]
 };
 
 // The observer when the scene asks for it (output.boundary_height), else null.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "solver/common/pose.hpp"
+#include "solver/common/state_buffer.hpp"
 #include "solver/rwm/node_grid.hpp"
 #include "solver/rwm/solute_particles.hpp"
 #include "solver/scene/body_output.hpp"
@@ -59,6 +60,15 @@ class Observer {
   virtual void observe(const StepView& view) = 0;
   // Once, after the last step (e.g. encode a movie); may add to the summary.
   virtual void finish(RunSummary& summary) { (void)summary; }
+  // Checkpoints: what the observer must remember to continue a restarted run as if it had
+  // never stopped (its series, counts, files listed). On a restart resume() is called
+  // instead of start(), with the view of the restored state and what save_state wrote; by
+  // default an observer without state starts afresh.
+  virtual void save_state(StateWriter& out) const { (void)out; }
+  virtual void resume(const StepView& view, StateReader& in) {
+    (void)in;
+    start(view);
+  }
 };
 
 }  // namespace rwmi::scene

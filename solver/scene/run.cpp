@@ -12,6 +12,7 @@
 #include "solver/scene/boundary_observer.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/particle_system.hpp"
+#include "solver/scene/run_checkpoint.hpp"
 #include "solver/scene/scene_output.hpp"
 #include "solver/scene/simulation.hpp"
 
@@ -25,8 +26,9 @@ namespace {
 // the steps they ask for; each timed into the simulation's stage table.
 class RunOutputs {
  public:
+  // `resume`: the "outputs" section of a checkpoint to continue from (null: a new run).
   RunOutputs(Simulation& sim, const ModulePlan& plan, const fs::path& dir,
-             const std::vector<Observer*>& observers)
+             const std::vector<Observer*>& observers, StateReader* resume = nullptr)
       : sim_(sim),
         plan_(plan),
         output_(sim.scene(), dir, sim.grid(), sim.sampler()),
@@ -37,14 +39,35 @@ class RunOutputs {
     if (sim.dem() && out.bodies_enabled) {
       bodies_ = std::make_unique<BodyOutput>(dir, output_.step_digits(),
                                              out.body_surfaces ? &meshes_ : nullptr);
-      body_series_ = std::make_unique<BodySeries>(dir);
+      body_series_ =
+          resume ? std::make_unique<BodySeries>(dir, *resume) : std::make_unique<BodySeries>(dir);
       if (out.bodies_every_steps > 0)
         body_schedule_.emplace(sim.scene().numerics.steps, sim.scene().numerics.dt,
                                out.bodies_every_steps, 0.0);
     }
     for (Observer* o : observers_) observer_stages_.push_back(sim.stages().add(o->stage_name()));
+    if (resume) {
+      restore(*resume);
+      return;
+    }
     const StepView view(sim_, meshes_);
     for (Observer* o : observers_) o->start(view);
+  }
+
+  // Checkpoints: the .pvd lists, bodies.csv's length, the output count and each observer's
+  // state (with its name, checked on restoring).
+  void save_state(StateWriter& out) const {
+    if (body_series_) body_series_->save_state(out);  // first: read by the constructor
+    output_.save_state(out);
+    if (bodies_) bodies_->save_state(out);
+    out.put<std::int64_t>(outputs_);
+    out.put<std::uint64_t>(observers_.size());
+    for (const Observer* o : observers_) {
+      StateWriter part;
+      o->save_state(part);
+      out.put(std::string(o->stage_name()));
+      out.put_vector(part.bytes());
+    }
   }
 
   // Everything due at the simulation's current step (step 0 always writes the VTK series).
@@ -74,6 +97,23 @@ class RunOutputs {
   }
 
  private:
+  void restore(StateReader& in) {
+    output_.restore_state(in);
+    if (bodies_) bodies_->restore_state(in);
+    outputs_ = in.get<std::int64_t>();
+    in.expect(in.get<std::uint64_t>(), observers_.size(), "the number of observers");
+    const StepView view(sim_, meshes_);
+    for (Observer* o : observers_) {
+      if (in.get_string() != o->stage_name())
+        in.fail(std::string("holds the state of another observer than \"") + o->stage_name() +
+                "\"");
+      const std::vector<std::uint8_t> part = in.get_vector<std::uint8_t>();
+      StateReader state(part.data(), part.size(), std::string("observer ") + o->stage_name());
+      o->resume(view, state);
+      state.expect_end();
+    }
+  }
+
   bool needs_shape_meshes() const {
     const OutputConfig& out = sim_.scene().output;
     bool needed = out.bodies_enabled && out.body_surfaces;
@@ -104,6 +144,16 @@ class RunOutputs {
   long long outputs_ = 0;
 };
 
+// The state's sections; "run" holds the wall time of the run so far (the summary's).
+std::vector<io::CheckpointSection> checkpoint_sections(const Simulation& sim,
+                                                       const RunOutputs& outputs, double wall_s) {
+  StateWriter simulation, output, run;
+  sim.save_state(simulation);
+  outputs.save_state(output);
+  run.put(wall_s);
+  return {{"simulation", simulation.take()}, {"outputs", output.take()}, {"run", run.take()}};
+}
+
 std::optional<BodyTotals> final_body_totals(const Simulation& sim) {
   if (!sim.dem()) return std::nullopt;
   BodyTotals totals = sim.body_totals();
@@ -131,18 +181,40 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
 
   Simulation sim(scene);
+  std::optional<io::Checkpoint> restart;
+  double wall_before = 0.0;  // of the checkpointed run [s]
+  if (options.restart_dir) {
+    restart = load_restart(scene, *options.restart_dir);
+    read_section(*restart, "simulation", [&](StateReader& in) { sim.restore_state(in); });
+    read_section(*restart, "run", [&](StateReader& in) { wall_before = in.get<double>(); });
+    remove_stale_temporaries(dir);
+    if (options.log)
+      std::fprintf(options.log, "restart: continuing from %s (step %lld)\n",
+                   restart->folder.string().c_str(), restart->step);
+  }
   // The solver's own measurements observe the run like vis/'s snapshots, after them.
   const std::unique_ptr<Observer> boundary = make_boundary_observer(scene, dir);
   std::vector<Observer*> all_observers = observers;
   if (boundary) all_observers.push_back(boundary.get());
-  RunOutputs outputs(sim, plan, dir, all_observers);
+  std::optional<RunOutputs> outputs_holder;
+  if (restart)
+    read_section(*restart, "outputs", [&](StateReader& in) {
+      outputs_holder.emplace(sim, plan, dir, all_observers, &in);
+    });
+  else
+    outputs_holder.emplace(sim, plan, dir, all_observers);
+  RunOutputs& outputs = *outputs_holder;
+  RunCheckpoints checkpoints(scene, dir, sim.stages());
   io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
-  outputs.at_step();
+  if (!restart) outputs.at_step();
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,
                             options.log ? options.log : stderr, options.progress_interval_s);
-  for (long long step = 1; step <= scene.numerics.steps; ++step) {
+  for (long long step = sim.step() + 1; step <= scene.numerics.steps; ++step) {
     sim.advance();
     outputs.at_step();
+    if (checkpoints.due(step))
+      checkpoints.write(
+          step, [&] { return checkpoint_sections(sim, outputs, wall_before + total.seconds()); });
     if (options.log) progress.update(step);
   }
   if (options.log) progress.finish();
@@ -158,7 +230,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (const auto* s = sim.solute_body_stats()) summary.solute_bodies = *s;
   if (sim.fluid_bodies()) summary.fluid_bodies = sim.fluid_body_totals();
   summary.stages = sim.stages();
-  summary.wall_s = total.seconds();
+  summary.wall_s = wall_before + total.seconds();
   io::write_text_atomically(dir / "summary.json", summary.to_json().dump(2) + "\n");
   if (options.log) std::fprintf(options.log, "%s", summary.text().c_str());
   return summary;

@@ -18,6 +18,10 @@ struct RunOptions {
   std::optional<int> threads;                    // overrides numerics.threads
   std::FILE* log = stderr;                       // plan, progress and summary; null = silent
   double progress_interval_s = 10.0;             // plain progress lines when not a terminal
+  // Continue from the newest complete checkpoint in this folder (output.checkpoint;
+  // run_checkpoint.hpp) instead of starting at step 0. The outputs go on in the run's output
+  // folder, which should be the checkpointed run's.
+  std::optional<std::filesystem::path> restart_dir;
 };
 
 // The output folder of a run: options.out_dir, else the scene's output.dir.

@@ -140,6 +140,15 @@ struct BoundaryHeightConfig {
   double level = 0.5;   // crossing level as a fraction of the layer's initial concentration
 };
 
+// output.checkpoint: the whole state every N steps or every T of simulated time (and at the
+// last step), keeping the newest `keep` (docs/outputs.md, "Checkpoints").
+struct CheckpointConfig {
+  bool enabled = false;
+  long long every_steps = 0;
+  double every_time = 0.0;  // [s]
+  int keep = 2;
+};
+
 struct OutputConfig {
   std::filesystem::path dir = "out";
   long long every_steps = 0;  // > 0: every N steps
@@ -160,6 +169,7 @@ struct OutputConfig {
   bool render = false;
   RenderSettings render_settings;
   BoundaryHeightConfig boundary_height;
+  CheckpointConfig checkpoint;
 };
 
 struct NumericsConfig {

@@ -63,6 +63,18 @@ SceneOutput::SceneOutput(const Scene& scene, fs::path dir, const NodeGrid& grid,
   }
 }
 
+void SceneOutput::save_state(StateWriter& out) const {
+  fields_pvd_.save_state(out);
+  particles_pvd_.save_state(out);
+  out.put<std::int64_t>(files_written_);
+}
+
+void SceneOutput::restore_state(StateReader& in) {
+  fields_pvd_.restore_state(in);
+  particles_pvd_.restore_state(in);
+  files_written_ = in.get<std::int64_t>();
+}
+
 void SceneOutput::write(long long step, double time_s, const SoluteParticles& particles,
                         const std::vector<double>& concentration, const FluidFields& fluid) {
   if (write_fields_) {

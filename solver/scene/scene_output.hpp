@@ -40,6 +40,9 @@ class SceneOutput {
   const std::filesystem::path& dir() const { return dir_; }
   long long files_written() const { return files_written_; }
   int step_digits() const { return width_; }  // zero-padded step numbers in file names
+  // Checkpoints: the .pvd lists and the file count (restore rewrites the .pvd files).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
   static std::string series_file(const std::string& series, long long step, int width,
                                  const std::string& extension);
 

@@ -208,10 +208,30 @@ BoundaryHeightConfig read_boundary_height(const json& value, const Scene& scene)
   return b;
 }
 
+// output.checkpoint: {"every_steps": N} or {"every_time": T}, optional "keep" (default 2).
+CheckpointConfig read_checkpoint(const json& value, const Scene& scene) {
+  JsonObject o(value, "output.checkpoint", {"every_steps", "every_time", "keep"});
+  CheckpointConfig c;
+  if (o.has("every_steps") == o.has("every_time"))
+    throw InputError("output.checkpoint", show(value),
+                     "exactly one of output.checkpoint.every_steps or .every_time [s]");
+  if (o.has("every_time")) {
+    c.every_time = o.number("every_time", Range::positive("s"));
+    if (c.every_time < scene.numerics.dt * (1 - 1e-9))
+      throw InputError("output.checkpoint.every_time", format_number(c.every_time),
+                       "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
+  } else {
+    c.every_steps = o.integer("every_steps", 1, kMaxSteps);
+  }
+  c.keep = static_cast<int>(o.integer_or("keep", 2, 1, 1000));
+  c.enabled = true;
+  return c;
+}
+
 OutputConfig read_output(const json& value, const Scene& scene) {
   JsonObject o(value, "output",
                {"dir", "every_steps", "every_time", "fields", "particles", "bodies", "render",
-                "boundary_height"});
+                "boundary_height", "checkpoint"});
   OutputConfig out;
   out.dir = o.string_or("dir", "out");
   if (out.dir.empty()) throw InputError("output.dir", "\"\"", "a folder name");
@@ -265,6 +285,7 @@ OutputConfig read_output(const json& value, const Scene& scene) {
   }
   if (o.has("boundary_height"))
     out.boundary_height = read_boundary_height(value.at("boundary_height"), scene);
+  if (o.has("checkpoint")) out.checkpoint = read_checkpoint(value.at("checkpoint"), scene);
   return out;
 }
 

@@ -80,6 +80,14 @@ class Simulation {
   // particle position or a body's position or velocity is not finite.
   void check_state() const;
 
+  // Checkpoints (simulation_checkpoint.cpp): the whole evolving state -- step, fluid
+  // populations and links, solid map, bodies with their contact history, solute particles in
+  // storage order, ledger, totals and stage times -- so that a restored simulation continues
+  // bit for bit. restore_state needs a Simulation built from the same scene (StateError
+  // otherwise); the random numbers need only the step (counter-based, keyed by id and step).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
+
  private:
   struct StageIds {
     int fluid = -1, hydrodynamic = -1, dem = -1, moving_boundary = -1, solute = -1;

@@ -21,6 +21,25 @@ void StageTable::add_seconds(int stage, double seconds) {
   rows_.at(static_cast<std::size_t>(stage)).seconds += seconds;
 }
 
+void StageTable::save_state(StateWriter& out) const {
+  out.put<std::uint64_t>(rows_.size());
+  for (const Row& row : rows_) {
+    out.put(row.name);
+    out.put(row.seconds);
+    out.put<std::int64_t>(row.calls);
+  }
+}
+
+void StageTable::restore_state(StateReader& in) {
+  const std::size_t n = in.get_length(8);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string name = in.get_string();
+    Row& row = rows_[static_cast<std::size_t>(add(name))];
+    row.seconds = in.get<double>();
+    row.calls = in.get<std::int64_t>();
+  }
+}
+
 double StageTable::seconds(const std::string& name) const {
   for (const Row& row : rows_)
     if (row.name == name) return row.seconds;

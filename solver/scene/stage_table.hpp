@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/common/state_buffer.hpp"
 #include "solver/common/timer.hpp"
 
 namespace rwmi::scene {
@@ -29,6 +30,10 @@ class StageTable {
   // "stage  wall s  share  ms/call" lines; share of `run_wall_s`.
   std::string text(double run_wall_s) const;
   nlohmann::json to_json(double run_wall_s) const;  // [{"stage", "wall_time_s", "calls", "share"}]
+  // Checkpoints: the rows (name, seconds, calls); a restored row is added when new, so a
+  // restart's table continues the one of the checkpointed run.
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   std::vector<Row> rows_;
