@@ -66,6 +66,10 @@ void SnapshotObserver::resume(const scene::StepView& view, StateReader& in) {
     time = in.get<double>();
   }
   renderer_->restore_written(std::move(written));
+  // The first image an OSMesa context renders differs in a few pixels from later renders of
+  // the same frame: one image (not written) so that the next snapshot matches the one an
+  // uninterrupted run writes.
+  renderer_->render(frame_of(view));
 }
 
 void SnapshotObserver::finish(scene::RunSummary& summary) {

@@ -220,9 +220,9 @@ void CheckpointStore::write(long long step, const std::string& scene_json,
                             const std::vector<CheckpointSection>& sections) {
   std::error_code error;
   fs::create_directories(folder_, error);
-  if (error || !fs::is_directory(folder_))
+  if (!fs::is_directory(folder_))  // e.g. a file where the folder should be: not writable
     throw OutputError(folder_.string(), "the checkpoint folder could not be created",
-                      error ? error.value() : ENOTDIR);
+                      fs::exists(folder_) ? ENOTDIR : (error ? error.value() : ENOENT));
   const fs::path target = folder_ / folder_name(step);
   const fs::path temporary = unique_temporary_path(target);
   try {

@@ -15,3 +15,12 @@ if(TARGET rwmi)
   target_include_directories(test_bad_input PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(test_bad_input rwmi)
 endif()
+# Crash safety (issue 16): SIGKILL at random moments, a full disk, an unwritable folder.
+if(TARGET rwmi)
+  rwmi_add_test(test_crash_safety SOURCES test_crash_safety.cpp
+    DEPS rwmi::io VTK::IOXML VTK::CommonDataModel LABELS unit)
+  target_compile_definitions(test_crash_safety PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
+    RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_crash_safety PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(test_crash_safety rwmi)
+endif()
