@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <system_error>
 
@@ -70,27 +71,26 @@ class Cursor {
   throw OutputError(path.string(), what, diagnose_write_failure(path.parent_path(), error));
 }
 
-// Writes `bytes` to a new file and fsyncs it before closing.
-void write_synced(const fs::path& path, const void* data, std::size_t bytes) {
+using Chunk = std::function<void(const std::uint8_t*, std::size_t)>;
+
+// Creates `path`, lets `emit` write its bytes in chunks, fsyncs it and closes it.
+void write_synced(const fs::path& path, const std::function<void(const Chunk&)>& emit) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw_write_error(path, "the checkpoint file could not be created", errno);
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  std::size_t done = 0;
-  while (done < bytes) {
-    const ssize_t n = ::write(fd, p + done, bytes - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      throw_write_error(path, "the checkpoint file could not be written", error);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int error = errno;
+  auto fail = [&](const char* what, int error) {
     ::close(fd);
-    throw_write_error(path, "the checkpoint file could not be synced to disk", error);
-  }
+    throw_write_error(path, what, error);
+  };
+  emit([&](const std::uint8_t* p, std::size_t bytes) {
+    std::size_t done = 0;
+    while (done < bytes) {
+      const ssize_t n = ::write(fd, p + done, bytes - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail("the checkpoint file could not be written", n < 0 ? errno : ENOSPC);
+      done += static_cast<std::size_t>(n);
+    }
+  });
+  if (::fsync(fd) != 0) fail("the checkpoint file could not be synced to disk", errno);
   if (::close(fd) != 0) throw_write_error(path, "the checkpoint file could not be closed", errno);
 }
 
@@ -148,25 +148,45 @@ const CheckpointSection& Checkpoint::section(const std::string& name) const {
   refuse(state_file(), "has no section \"" + name + "\" (written by another scene or version)");
 }
 
-std::vector<std::uint8_t> encode_checkpoint(const std::vector<CheckpointSection>& sections) {
-  std::size_t total = 64;
-  for (const CheckpointSection& s : sections) total += 32 + s.name.size() + s.bytes.size();
-  std::vector<std::uint8_t> out;
-  out.reserve(total);
-  out.insert(out.end(), std::begin(kMagic), std::end(kMagic));
-  append(out, kCheckpointVersion);
-  append(out, kByteOrder);
-  append(out, static_cast<std::uint32_t>(sections.size()));
-  append(out, std::uint32_t{0});
+namespace {
+
+// Emits the bytes of state.bin in order as chunks: sink(data, bytes, is_payload). The trailer's
+// checksum covers every byte that is not a section payload (each payload has its own).
+template <class Sink>
+void emit_checkpoint(const std::vector<CheckpointSection>& sections, Sink&& sink) {
+  std::uint64_t table = 0xcbf29ce484222325ULL;
+  std::vector<std::uint8_t> part;
+  auto flush_part = [&] {
+    table = fnv1a64(part.data(), part.size(), table);
+    sink(part.data(), part.size());
+    part.clear();
+  };
+  part.insert(part.end(), std::begin(kMagic), std::end(kMagic));
+  append(part, kCheckpointVersion);
+  append(part, kByteOrder);
+  append(part, static_cast<std::uint32_t>(sections.size()));
+  append(part, std::uint32_t{0});
   for (const CheckpointSection& s : sections) {
-    append(out, static_cast<std::uint32_t>(s.name.size()));
-    out.insert(out.end(), s.name.begin(), s.name.end());
-    append(out, static_cast<std::uint64_t>(s.bytes.size()));
-    append(out, fnv1a64(s.bytes.data(), s.bytes.size()));
-    out.insert(out.end(), s.bytes.begin(), s.bytes.end());
+    append(part, static_cast<std::uint32_t>(s.name.size()));
+    part.insert(part.end(), s.name.begin(), s.name.end());
+    append(part, static_cast<std::uint64_t>(s.bytes.size()));
+    append(part, fnv1a64(s.bytes.data(), s.bytes.size()));
+    flush_part();
+    sink(s.bytes.data(), s.bytes.size());
   }
-  append(out, fnv1a64(out.data(), out.size()));
-  out.insert(out.end(), std::begin(kEndMagic), std::end(kEndMagic));
+  flush_part();
+  append(part, table);
+  part.insert(part.end(), std::begin(kEndMagic), std::end(kEndMagic));
+  sink(part.data(), part.size());
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<CheckpointSection>& sections) {
+  std::vector<std::uint8_t> out;
+  emit_checkpoint(sections, [&](const std::uint8_t* data, std::size_t bytes) {
+    out.insert(out.end(), data, data + bytes);
+  });
   return out;
 }
 
@@ -185,18 +205,19 @@ std::vector<CheckpointSection> decode_checkpoint(const std::vector<std::uint8_t>
   in.get<std::uint32_t>("the header");
   if (bytes.size() < 16 || std::memcmp(bytes.data() + bytes.size() - 8, kEndMagic, 8) != 0)
     refuse(file, "is truncated (no end marker)");
-  std::uint64_t stored_total;
-  std::memcpy(&stored_total, bytes.data() + bytes.size() - 16, 8);
-  if (fnv1a64(bytes.data(), bytes.size() - 16) != stored_total)
-    refuse(file, "is corrupt (the checksum over the file does not match)");
+  std::uint64_t stored_table;
+  std::memcpy(&stored_table, bytes.data() + bytes.size() - 16, 8);
+  std::uint64_t table = fnv1a64(bytes.data(), in.at());  // the header
   std::vector<CheckpointSection> sections(count);
   for (CheckpointSection& s : sections) {
+    const std::size_t entry = in.at();
     const auto name_length = in.get<std::uint32_t>("a section name");
     if (name_length > 256 || name_length > in.left()) refuse(file, "has a bad section name");
     s.name.resize(name_length);
     in.take(s.name.data(), name_length, "a section name");
     const auto length = in.get<std::uint64_t>("a section length");
     const auto checksum = in.get<std::uint64_t>("a section checksum");
+    table = fnv1a64(bytes.data() + entry, in.at() - entry, table);
     if (length > in.left()) refuse(file, "is truncated (in section \"" + s.name + "\")");
     s.bytes.resize(static_cast<std::size_t>(length));
     in.take(s.bytes.data(), s.bytes.size(), "a section");
@@ -204,6 +225,8 @@ std::vector<CheckpointSection> decode_checkpoint(const std::vector<std::uint8_t>
       refuse(file, "is corrupt (the checksum of section \"" + s.name + "\" does not match)");
   }
   if (in.left() != 16) refuse(file, "has bytes after its last section");
+  if (table != stored_table)
+    refuse(file, "is corrupt (the checksum of its header and section table does not match)");
   return sections;
 }
 
@@ -229,9 +252,11 @@ void CheckpointStore::write(long long step, const std::string& scene_json,
     if (!fs::create_directory(temporary, error) || error)
       throw_write_error(temporary, "the checkpoint folder could not be created",
                         error ? error.value() : EEXIST);
-    const std::vector<std::uint8_t> state = encode_checkpoint(sections);
-    write_synced(temporary / kStateFile, state.data(), state.size());
-    write_synced(temporary / kSceneFile, scene_json.data(), scene_json.size());
+    write_synced(temporary / kStateFile,
+                 [&](const Chunk& write) { emit_checkpoint(sections, write); });
+    write_synced(temporary / kSceneFile, [&](const Chunk& write) {
+      write(reinterpret_cast<const std::uint8_t*>(scene_json.data()), scene_json.size());
+    });
     sync_folder(temporary);
     if (fs::exists(target)) {  // a checkpoint of the same step (a repeated restart): replace it
       const fs::path old = unique_temporary_path(target);
