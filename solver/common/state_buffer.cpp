@@ -27,6 +27,11 @@ void StateWriter::put_bytes(const void* data, std::size_t bytes) {
   append(data, bytes);
 }
 
+void StateWriter::put_bytes_by_reference(const void* data, std::size_t bytes) {
+  put<std::uint64_t>(bytes);
+  references_.push_back({bytes_.size(), static_cast<const std::uint8_t*>(data), bytes});
+}
+
 StateReader::StateReader(const std::uint8_t* data, std::size_t bytes, std::string what)
     : at_(data), end_(data + bytes), what_(std::move(what)) {}
 

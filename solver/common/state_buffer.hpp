@@ -42,13 +42,28 @@ class StateWriter {
   void put_vector(const std::vector<Eigen::Quaterniond>& values);
   // Raw bytes with their length.
   void put_bytes(const void* data, std::size_t bytes);
+  // The same for a large array without copying it (the populations of a lattice): its length
+  // is stored, the array only referenced, so it must not change until the contents have been
+  // written out (a checkpoint is written right after the state is saved). Read back with
+  // get_bytes_into like put_bytes.
+  void put_bytes_by_reference(const void* data, std::size_t bytes);
 
+  // A referenced array and where it goes: before owned byte `at`.
+  struct Reference {
+    std::size_t at;
+    const std::uint8_t* data;
+    std::size_t size;
+  };
+  // The owned bytes; the contents are these with references() inserted.
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+  const std::vector<Reference>& references() const { return references_; }
   std::vector<std::uint8_t> take() { return std::move(bytes_); }
+  std::vector<Reference> take_references() { return std::move(references_); }
 
  private:
   void append(const void* data, std::size_t bytes);
   std::vector<std::uint8_t> bytes_;
+  std::vector<Reference> references_;
 };
 
 class StateReader {

@@ -148,7 +148,27 @@ const CheckpointSection& Checkpoint::section(const std::string& name) const {
   refuse(state_file(), "has no section \"" + name + "\" (written by another scene or version)");
 }
 
+CheckpointSection checkpoint_section(std::string name, StateWriter&& state) {
+  CheckpointSection s;
+  s.name = std::move(name);
+  s.bytes = state.take();
+  s.references = state.take_references();
+  return s;
+}
+
 namespace {
+
+// Calls piece(data, bytes) for the payload of `s` in order: owned bytes and referenced arrays.
+template <class Piece>
+void for_payload(const CheckpointSection& s, Piece&& piece) {
+  std::size_t at = 0;
+  for (const StateWriter::Reference& r : s.references) {
+    piece(s.bytes.data() + at, r.at - at);
+    piece(r.data, r.size);
+    at = r.at;
+  }
+  piece(s.bytes.data() + at, s.bytes.size() - at);
+}
 
 // Emits the bytes of state.bin in order as chunks: sink(data, bytes, is_payload). The trailer's
 // checksum covers every byte that is not a section payload (each payload has its own).
@@ -169,10 +189,15 @@ void emit_checkpoint(const std::vector<CheckpointSection>& sections, Sink&& sink
   for (const CheckpointSection& s : sections) {
     append(part, static_cast<std::uint32_t>(s.name.size()));
     part.insert(part.end(), s.name.begin(), s.name.end());
-    append(part, static_cast<std::uint64_t>(s.bytes.size()));
-    append(part, fnv1a64(s.bytes.data(), s.bytes.size()));
+    std::uint64_t length = 0, checksum = 0xcbf29ce484222325ULL;
+    for_payload(s, [&](const std::uint8_t* data, std::size_t bytes) {
+      length += bytes;
+      checksum = fnv1a64(data, bytes, checksum);
+    });
+    append(part, length);
+    append(part, checksum);
     flush_part();
-    sink(s.bytes.data(), s.bytes.size());
+    for_payload(s, [&](const std::uint8_t* data, std::size_t bytes) { sink(data, bytes); });
   }
   flush_part();
   append(part, table);

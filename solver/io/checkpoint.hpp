@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/state_buffer.hpp"
+
 namespace rwmi::io {
 
 constexpr std::uint32_t kCheckpointVersion = 1;
@@ -22,7 +24,13 @@ constexpr std::uint32_t kCheckpointVersion = 1;
 struct CheckpointSection {
   std::string name;
   std::vector<std::uint8_t> bytes;
+  // Arrays written without a copy (StateWriter::put_bytes_by_reference), inserted into
+  // `bytes` at their offsets; empty for a section read back.
+  std::vector<StateWriter::Reference> references;
 };
+
+// The section of a state buffer (its bytes and references taken).
+CheckpointSection checkpoint_section(std::string name, StateWriter&& state);
 
 struct Checkpoint {
   std::filesystem::path folder;

@@ -52,8 +52,8 @@ template <class T>
 void LatticeSolver<T>::save_state(StateWriter& out) const {
   out.put<std::uint32_t>(sizeof(T));
   out.put<std::int64_t>(steps_);
-  out.put_bytes(a_.data(), a_.size() * sizeof(T));
-  out.put_bytes(b_.data(), b_.size() * sizeof(T));
+  out.put_bytes_by_reference(a_.data(), a_.size() * sizeof(T));  // not copied
+  out.put_bytes_by_reference(b_.data(), b_.size() * sizeof(T));
   out.put<std::uint64_t>(particle_links_.size());
   for (const LinkGroup& g : particle_links_) {
     out.put<std::uint64_t>(g.links.size());

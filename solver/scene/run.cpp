@@ -151,7 +151,11 @@ std::vector<io::CheckpointSection> checkpoint_sections(const Simulation& sim,
   sim.save_state(simulation);
   outputs.save_state(output);
   run.put(wall_s);
-  return {{"simulation", simulation.take()}, {"outputs", output.take()}, {"run", run.take()}};
+  std::vector<io::CheckpointSection> sections;
+  sections.push_back(io::checkpoint_section("simulation", std::move(simulation)));
+  sections.push_back(io::checkpoint_section("outputs", std::move(output)));
+  sections.push_back(io::checkpoint_section("run", std::move(run)));
+  return sections;
 }
 
 std::optional<BodyTotals> final_body_totals(const Simulation& sim) {

@@ -262,6 +262,31 @@ TEST(CsvSeries, HeaderOnceAndEveryBlockFlushed) {
   EXPECT_THROW(CsvSeries(dir / "missing" / "s.csv", "a"), std::runtime_error);
 }
 
+// A restart continues a series from a checkpoint: the rows written after it (and a partial
+// row a crash left) are cut off, new rows follow; a file shorter than recorded is refused.
+TEST(CsvSeries, ResumesAtTheCheckpointedLength) {
+  const fs::path dir = fresh_dir("csv_resume");
+  rwmi::StateWriter state;
+  {
+    CsvSeries csv(dir / "s.csv", "a,b");
+    csv.append({"1,2"});
+    csv.save_state(state);
+    csv.append({"3,4"});
+  }
+  std::ofstream(dir / "s.csv", std::ios::app) << "5,";  // a row cut by a crash
+  {
+    rwmi::StateReader in(state.bytes().data(), state.bytes().size(), "csv");
+    CsvSeries csv(dir / "s.csv", in);
+    EXPECT_EQ(csv.rows_written(), 1);
+    EXPECT_EQ(read_all(dir / "s.csv"), "a,b\n1,2\n");
+    csv.append({"7,8"});
+    EXPECT_EQ(read_all(dir / "s.csv"), "a,b\n1,2\n7,8\n");
+  }
+  std::ofstream(dir / "s.csv", std::ios::trunc) << "a,b\n";
+  rwmi::StateReader in(state.bytes().data(), state.bytes().size(), "csv");
+  EXPECT_THROW(CsvSeries(dir / "s.csv", in), rwmi::StateError);
+}
+
 TEST(CsvSeries, NumbersRoundTrip) {
   for (double x : {0.0, 0.1, 1.0 / 3.0, -2.5e-17, 6.02214076e23, 0.1 + 0.2})
     EXPECT_EQ(std::strtod(csv_number(x).c_str(), nullptr), x) << csv_number(x);
