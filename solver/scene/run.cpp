@@ -158,6 +158,21 @@ std::vector<io::CheckpointSection> checkpoint_sections(const Simulation& sim,
   return sections;
 }
 
+// --restart: the newest checkpoint in options.restart_dir restored into `sim` (and the wall
+// time of the run before it); none without a restart.
+std::optional<io::Checkpoint> restore_simulation(Simulation& sim, const RunOptions& options,
+                                                 const fs::path& dir, double& wall_before) {
+  if (!options.restart_dir) return std::nullopt;
+  io::Checkpoint restart = load_restart(sim.scene(), *options.restart_dir);
+  read_section(restart, "simulation", [&](StateReader& in) { sim.restore_state(in); });
+  read_section(restart, "run", [&](StateReader& in) { wall_before = in.get<double>(); });
+  remove_stale_temporaries(dir);
+  if (options.log)
+    std::fprintf(options.log, "restart: continuing from %s (step %lld)\n",
+                 restart.folder.string().c_str(), restart.step);
+  return restart;
+}
+
 std::optional<BodyTotals> final_body_totals(const Simulation& sim) {
   if (!sim.dem()) return std::nullopt;
   BodyTotals totals = sim.body_totals();
@@ -185,17 +200,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
 
   Simulation sim(scene);
-  std::optional<io::Checkpoint> restart;
   double wall_before = 0.0;  // of the checkpointed run [s]
-  if (options.restart_dir) {
-    restart = load_restart(scene, *options.restart_dir);
-    read_section(*restart, "simulation", [&](StateReader& in) { sim.restore_state(in); });
-    read_section(*restart, "run", [&](StateReader& in) { wall_before = in.get<double>(); });
-    remove_stale_temporaries(dir);
-    if (options.log)
-      std::fprintf(options.log, "restart: continuing from %s (step %lld)\n",
-                   restart->folder.string().c_str(), restart->step);
-  }
+  const std::optional<io::Checkpoint> restart = restore_simulation(sim, options, dir, wall_before);
   // The solver's own measurements observe the run like vis/'s snapshots, after them.
   const std::unique_ptr<Observer> boundary = make_boundary_observer(scene, dir);
   std::vector<Observer*> all_observers = observers;
