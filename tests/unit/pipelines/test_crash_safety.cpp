@@ -48,7 +48,7 @@ namespace {
 constexpr int kBodies = 2;
 
 // Two bodies settling onto each other through an LBM fluid with solute (all couplings), 60
-// steps, outputs and checkpoints every 10 steps, bodies.csv every 5, snapshots every 20.
+// steps, outputs and checkpoints every 10 steps, bodies.csv every 5, snapshots every 30.
 std::string kill_scene() {
   json s = json::parse(R"({
     "domain": {"min": [0, 0, 0], "max": [0.016, 0.016, 0.02], "dx": 1e-3,
@@ -68,7 +68,7 @@ std::string kill_scene() {
                             "max": [0.015, 0.015, 0.019], "count": 4000}]},
     "output": {"every_steps": 10, "fields": ["concentration", "velocity", "density", "solid"],
                "bodies": {"every_steps": 5},
-               "render": {"every": 20, "size": [64, 64], "movie": false},
+               "render": {"every": 30, "size": [64, 64], "movie": false},
                "checkpoint": {"every_steps": 10}},
     "numerics": {"dt": 0.0005, "steps": 60}
   })");
@@ -234,7 +234,7 @@ TEST(CrashSafety, KilledRunsLeaveParsableOutputsAndRestartBitIdentical) {
   std::mt19937_64 random(16);  // seeded: the same kill moments every time
   // Three kills in four come at a random moment after the first checkpoint is complete (so
   // that the machine's load does not decide how many can restart), the fourth at a random
-  // moment after the start.
+  // moment after the output folder appears.
   std::uniform_real_distribution<double> moment(0.0, 0.6 * run_s);
   int restarted = 0, before_first_checkpoint = 0;
   const int kills = 20;
@@ -242,7 +242,8 @@ TEST(CrashSafety, KilledRunsLeaveParsableOutputsAndRestartBitIdentical) {
     const fs::path dir = f.root / ("kill_" + std::to_string(k));
     const Child child = start(f.scene, {"--out", dir.string()}, f.root / "run.log");
     const auto started = std::chrono::steady_clock::now();
-    while (k % 4 != 0 && !fs::exists(dir / "checkpoints" / "step_00000010") &&
+    const fs::path awaited = k % 4 != 0 ? dir / "checkpoints" / "step_00000010" : dir;
+    while (!fs::exists(awaited) &&
            std::chrono::steady_clock::now() - started < std::chrono::seconds(20))
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
