@@ -219,6 +219,13 @@ void describe_output(const Scene& scene, const ModulePlan& plan, Lines& out) {
                   axis_name(o.boundary_height.camera_axis), o.boundary_height.level);
     out.push_back(line);
   }
+  const CheckpointConfig& c = o.checkpoint;
+  if (c.enabled)
+    out.push_back("        checkpoints every " +
+                  (c.every_steps > 0 ? std::to_string(c.every_steps) + " steps"
+                                     : format_number(c.every_time) + " s") +
+                  " and at the final step into checkpoints/, the newest " + std::to_string(c.keep) +
+                  " kept (rwmi run --restart DIR continues)");
 }
 
 }  // namespace

@@ -344,3 +344,25 @@ TEST(Checkpoint, FileFormatRoundTripsWithItsChecksum) {
   StateReader in(back[0].bytes.data(), back[0].bytes.size(), "section one");
   EXPECT_THROW(in.get<std::uint64_t>(), StateError);
 }
+
+TEST(Checkpoint, CheckpointKeysAreValidated) {
+  using rwmi::scene::testing::error_of;
+  json j = lbm_solute_scene();
+  j["output"]["checkpoint"] = {{"every_steps", 0}};
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint.every_steps");
+  j["output"]["checkpoint"] = {{"every_steps", 5}, {"every_time", 0.1}};
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint");
+  j["output"]["checkpoint"] = json::object();
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint");
+  j["output"]["checkpoint"] = {{"every_time", 0.001}};  // below numerics.dt = 0.02 s
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint.every_time");
+  j["output"]["checkpoint"] = {{"every_steps", 5}, {"keep", 0}};
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint.keep");
+  j["output"]["checkpoint"] = {{"every_steps", 5}, {"each", 1}};
+  EXPECT_EQ(error_of(j).key(), "output.checkpoint.each");
+  j["output"]["checkpoint"] = {{"every_time", 0.1}, {"keep", 3}};
+  const Scene s = build_scene(j, ".");
+  EXPECT_TRUE(s.output.checkpoint.enabled);
+  EXPECT_EQ(s.output.checkpoint.keep, 3);
+  EXPECT_DOUBLE_EQ(s.output.checkpoint.every_time, 0.1);
+}
