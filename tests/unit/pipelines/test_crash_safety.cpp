@@ -9,7 +9,8 @@
 //   - a full disk (RLIMIT_FSIZE with SIGXFSZ ignored: writes fail with EFBIG) stops the run
 //     with exit 1 naming the file, the files written before intact;
 //   - an unwritable folder (a file where the checkpoints folder should be) stops it with exit 2
-//     naming the folder, the files written before intact.
+//     naming the folder, the files written before intact;
+//   - a checkpoint with one flipped bit is refused by --restart with exit 2 naming the file.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -267,6 +268,23 @@ TEST(CrashSafety, KilledRunsLeaveParsableOutputsAndRestartBitIdentical) {
   std::printf("%d kills: %d restarted bit-identical, %d before the first checkpoint\n", kills,
               restarted, before_first_checkpoint);
   EXPECT_GE(restarted, kills / 2) << before_first_checkpoint << " kills came before a checkpoint";
+}
+
+TEST(CrashSafety, CorruptCheckpointIsRefusedWithExit2NamingTheFile) {
+  Fixture f;
+  const fs::path dir = f.root / "corrupt";
+  ASSERT_EQ(wait_for(start(f.scene, {"--out", dir.string(), "--set", "numerics.steps=20"},
+                           f.root / "run.log")),
+            0);
+  const fs::path state = dir / "checkpoints" / "step_00000020" / "state.bin";
+  std::string bytes = text_of(state);
+  bytes[bytes.size() / 3] = static_cast<char>(bytes[bytes.size() / 3] ^ 1);  // one bit
+  std::ofstream(state, std::ios::binary | std::ios::trunc) << bytes;
+  const int code = wait_for(start(f.scene, {"--restart", dir.string()}, f.root / "restart.log"));
+  const std::string log = text_of(f.root / "restart.log");
+  EXPECT_EQ(code, 2) << log;
+  EXPECT_NE(log.find(state.string()), std::string::npos) << log;
+  EXPECT_NE(log.find("corrupt"), std::string::npos) << log;
 }
 
 TEST(CrashSafety, FullDiskStopsWithExit1AndKeepsEarlierFiles) {
