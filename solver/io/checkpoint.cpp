@@ -303,12 +303,17 @@ void CheckpointStore::write(long long step, const std::string& scene_json,
 }
 
 // Keeps the newest keep_ complete checkpoints; also removes temporary folders that killed runs
-// left (hidden ".step_*.tmp-*" names: never complete, never read).
+// left (hidden ".step_*.tmp-*" names: unfinished or being removed, never read).
 void CheckpointStore::remove_older() {
   std::error_code error;
   const auto found = final_folders(folder_);
-  for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < found.size(); ++i)
-    fs::remove_all(found[i].second, error);
+  for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < found.size(); ++i) {
+    // Renamed away first: a crash while its files are removed must not leave a folder under a
+    // final name that lacks some of them.
+    const fs::path doomed = unique_temporary_path(found[i].second);
+    fs::rename(found[i].second, doomed, error);
+    if (!error) fs::remove_all(doomed, error);
+  }
   const std::string own = ".tmp-" + std::to_string(static_cast<long>(getpid())) + "-";
   for (fs::directory_iterator it(folder_, error), end; !error && it != end; it.increment(error)) {
     const std::string name = it->path().filename().string();

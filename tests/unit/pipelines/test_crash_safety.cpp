@@ -24,8 +24,10 @@
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -238,7 +240,9 @@ TEST(CrashSafety, KilledRunsLeaveParsableOutputsAndRestartBitIdentical) {
   // moment after the output folder appears.
   std::uniform_real_distribution<double> moment(0.0, 0.6 * run_s);
   int restarted = 0, before_first_checkpoint = 0;
-  const int kills = 20;
+  // RWMI_CRASH_KILLS=N for a longer soak (the CI tier: 20).
+  const char* soak = std::getenv("RWMI_CRASH_KILLS");
+  const int kills = soak ? std::max(1, std::atoi(soak)) : 20;
   for (int k = 0; k < kills; ++k) {
     const fs::path dir = f.root / ("kill_" + std::to_string(k));
     const Child child = start(f.scene, {"--out", dir.string()}, f.root / "run.log");
