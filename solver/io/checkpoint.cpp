@@ -233,6 +233,8 @@ std::vector<CheckpointSection> decode_checkpoint(const std::vector<std::uint8_t>
   std::uint64_t stored_table;
   std::memcpy(&stored_table, bytes.data() + bytes.size() - 16, 8);
   std::uint64_t table = fnv1a64(bytes.data(), in.at());  // the header
+  if (count > in.left() / 20)  // a section takes at least 20 bytes (lengths, checksum)
+    refuse(file, "is corrupt (its section count " + std::to_string(count) + " cannot fit)");
   std::vector<CheckpointSection> sections(count);
   for (CheckpointSection& s : sections) {
     const std::size_t entry = in.at();

@@ -314,6 +314,9 @@ TEST(Checkpoint, BadCheckpointFilesAreRefusedNamingTheFile) {
   std::string foreign = good;
   foreign[0] = 'X';
   EXPECT_TRUE(contains(refusal(foreign), "wrong magic"));
+  std::string count = good;
+  count[19] = static_cast<char>(0x7f);  // the high byte of the u32 section count
+  EXPECT_TRUE(contains(refusal(count), "corrupt"));
   std::string version = good;
   version[8] = 7;  // the u32 format version follows the 8-byte magic
   EXPECT_TRUE(contains(refusal(version), "format version 7"));
