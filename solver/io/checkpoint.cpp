@@ -327,6 +327,15 @@ void CheckpointStore::remove_older() {
   }
 }
 
+void remove_checkpoints(const fs::path& output_dir) {
+  std::error_code error;
+  for (const auto& found : final_folders(output_dir / "checkpoints")) {
+    const fs::path doomed = unique_temporary_path(found.second);
+    fs::rename(found.second, doomed, error);
+    if (!error) fs::remove_all(doomed, error);
+  }
+}
+
 Checkpoint read_newest_checkpoint(const fs::path& dir) {
   const fs::path folder = dir.filename() == "checkpoints" || !fs::is_directory(dir / "checkpoints")
                               ? dir

@@ -70,6 +70,10 @@ class CheckpointStore {
   int keep_;
 };
 
+// Removes every checkpoint under <output_dir>/checkpoints (each renamed away first): a new run
+// in a folder overwrites its series, so an earlier run's checkpoints would not match them.
+void remove_checkpoints(const std::filesystem::path& output_dir);
+
 // The newest complete checkpoint under `dir` (an output folder, or its checkpoints folder),
 // read and checked. InputError (exit 2) when there is none, or when the newest one is
 // truncated, corrupt or foreign (naming the file).

@@ -216,7 +216,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   RunOutputs& outputs = *outputs_holder;
   RunCheckpoints checkpoints(scene, dir, sim.stages());
   io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
-  if (!restart) outputs.at_step();
+  if (!restart) {
+    io::remove_checkpoints(dir);  // an earlier run's: they would not match the new files
+    outputs.at_step();
+  }
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,
                             options.log ? options.log : stderr, options.progress_interval_s);
   for (long long step = sim.step() + 1; step <= scene.numerics.steps; ++step) {

@@ -164,7 +164,9 @@ void expect_same_state(const Scene& scene, const fs::path& a, const fs::path& b)
       for (int i = 0; i < 19; ++i)
         differ += !same_bits(sa.fluid()->population(i, n), sb.fluid()->population(i, n));
     EXPECT_EQ(differ, 0u) << "populations differ";
-    if (sa.solid_map()) EXPECT_EQ(*sa.solid_map(), *sb.solid_map());
+    if (sa.solid_map()) {
+      EXPECT_EQ(*sa.solid_map(), *sb.solid_map());
+    }
   }
   if (sa.dem()) {
     const dem::RigidBodies &x = sa.dem()->bodies(), &y = sb.dem()->bodies();
@@ -256,6 +258,13 @@ TEST(Checkpoint, KeepsTheNewestCompleteCheckpoints) {
   EXPECT_EQ(names, (std::set<std::string>{"step_00000050", "step_00000060"}));
   for (const char* name : {"state.bin", "scene.json"})
     EXPECT_TRUE(fs::is_regular_file(dir / "checkpoints" / "step_00000060" / name));
+  // A new run in the folder overwrites its series: the earlier run's checkpoints go.
+  j["numerics"]["steps"] = 30;
+  run_in(build_scene(j, "."), dir);
+  names.clear();
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+    names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"step_00000020", "step_00000030"}));
 }
 
 TEST(Checkpoint, ChangedSceneKeyIsRefusedNamingIt) {
@@ -336,7 +345,7 @@ TEST(Checkpoint, FileFormatRoundTripsWithItsChecksum) {
   EXPECT_EQ(io::fnv1a64("", 0), 0xcbf29ce484222325ULL);
   EXPECT_EQ(io::fnv1a64("a", 1), 0xaf63dc4c8601ec8cULL);
   EXPECT_EQ(io::fnv1a64("foobar", 6), 0x85944171f73967e8ULL);
-  const std::vector<io::CheckpointSection> sections = {{"one", {1, 2, 3}}, {"two", {}}};
+  const std::vector<io::CheckpointSection> sections = {{"one", {1, 2, 3}, {}}, {"two", {}, {}}};
   const std::vector<std::uint8_t> bytes = io::encode_checkpoint(sections);
   const auto back = io::decode_checkpoint(bytes, "x/state.bin");
   ASSERT_EQ(back.size(), 2u);
