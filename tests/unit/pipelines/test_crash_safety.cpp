@@ -126,6 +126,10 @@ std::string text_of(const fs::path& file) {
 }
 
 bool parses_as_vtk(const fs::path& file) {
+  const std::string text = text_of(file);  // complete: the XML closes after the appended data
+  const std::string end = "</VTKFile>\n";
+  if (text.size() < end.size() || text.compare(text.size() - end.size(), end.size(), end) != 0)
+    return false;
   if (file.extension() == ".vti") {
     vtkNew<vtkXMLImageDataReader> reader;
     if (!reader->CanReadFile(file.c_str())) return false;
@@ -177,11 +181,13 @@ void expect_consistent(const fs::path& dir, const std::string& when) {
       const fs::path p = e.path();
       const std::string name = p.filename().string(), ext = p.extension().string();
       if (name[0] == '.' || !e.is_regular_file()) continue;  // temporaries are not outputs
-      if (ext == ".vti" || ext == ".vtp") EXPECT_TRUE(parses_as_vtk(p)) << name;
-      if (ext == ".png") EXPECT_TRUE(parses_as_png(p)) << name;
-      if (ext == ".json") EXPECT_FALSE(json::parse(text_of(p), nullptr, false).is_discarded());
-      if (name == "bodies.csv") EXPECT_EQ(csv_rows(p) % kBodies, 0) << csv_rows(p);
-      if (ext == ".csv") EXPECT_GE(csv_rows(p), 0) << name;
+      bool ok = true;
+      if (ext == ".vti" || ext == ".vtp") ok = parses_as_vtk(p);
+      if (ext == ".png") ok = parses_as_png(p);
+      if (ext == ".json") ok = !json::parse(text_of(p), nullptr, false).is_discarded();
+      if (ext == ".csv") ok = csv_rows(p) >= 0;
+      if (name == "bodies.csv") ok = ok && csv_rows(p) % kBodies == 0;  // whole blocks
+      EXPECT_TRUE(ok) << name << " does not parse";
       if (ext != ".pvd") continue;
       const std::string xml = text_of(p);
       EXPECT_NE(xml.find("</VTKFile>"), std::string::npos) << name;
