@@ -47,6 +47,31 @@ void SnapshotObserver::observe(const scene::StepView& view) {
   ++frames_;
 }
 
+void SnapshotObserver::save_state(StateWriter& out) const {
+  out.put<std::int64_t>(frames_);
+  const auto& written = renderer_->written();
+  out.put<std::uint64_t>(written.size());
+  for (const auto& [step, time] : written) {
+    out.put<std::int64_t>(step);
+    out.put(time);
+  }
+}
+
+void SnapshotObserver::resume(const scene::StepView& view, StateReader& in) {
+  start(view);
+  frames_ = in.get<std::int64_t>();
+  std::vector<std::pair<long, double>> written(in.get_length(16));
+  for (auto& [step, time] : written) {
+    step = static_cast<long>(in.get<std::int64_t>());
+    time = in.get<double>();
+  }
+  renderer_->restore_written(std::move(written));
+  // The first image an OSMesa context renders differs in a few pixels from later renders of
+  // the same frame: one image (not written) so that the next snapshot matches the one an
+  // uninterrupted run writes.
+  renderer_->render(frame_of(view));
+}
+
 void SnapshotObserver::finish(scene::RunSummary& summary) {
   summary.frames += frames_;
   if (frames_ > 0 && settings_.movie)

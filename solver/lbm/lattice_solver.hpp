@@ -49,6 +49,8 @@ class LatticeSolver final : public LbmSolver {
                        std::array<std::vector<double>, 3>& u) const override;
   double mass_where_unowned(const std::vector<std::int32_t>& owner) const override;
   void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) override;
+  void save_state(StateWriter& out) const override;  // lattice_checkpoint_impl.hpp
+  void restore_state(StateReader& in) override;
 
  private:
   // Where f_i of the nodes of row (y, z) lie for x = 0..N_x-1: a[base[i] + wrap(x - shift[i])]

@@ -76,6 +76,17 @@ void DispersionObserver::start(const StepView& view) {
   velocities_ = std::make_unique<io::CsvSeries>(dir_ / "dispersion.csv", kDispersionHeader);
 }
 
+void DispersionObserver::save_state(StateWriter& out) const {
+  profile_->save_state(out);
+  velocities_->save_state(out);
+}
+
+void DispersionObserver::resume(const StepView& view, StateReader& in) {
+  (void)view;
+  profile_ = std::make_unique<io::CsvSeries>(dir_ / "profile_z.csv", in);
+  velocities_ = std::make_unique<io::CsvSeries>(dir_ / "dispersion.csv", in);
+}
+
 void DispersionObserver::observe(const StepView& view) {
   const std::string head = std::to_string(view.step()) + "," + io::csv_number(view.time()) + ",";
   const std::vector<double> mass = solute_mass_per_layer(view);

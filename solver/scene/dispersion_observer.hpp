@@ -35,6 +35,8 @@ class DispersionObserver : public Observer {
   void start(const StepView& view) override;
   bool due(long long step) const override { return schedule_.writes_at(step); }
   void observe(const StepView& view) override;
+  void save_state(StateWriter& out) const override;  // the lengths of the two series
+  void resume(const StepView& view, StateReader& in) override;
 
  private:
   const Scene& scene_;

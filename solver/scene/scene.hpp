@@ -149,6 +149,15 @@ struct DispersionConfig {
   Vec3 direction = Vec3::UnitX();  // unit vector of the velocities of Eq. 39
 };
 
+// output.checkpoint: the whole state every N steps or every T of simulated time (and at the
+// last step), keeping the newest `keep` (docs/outputs.md, "Checkpoints").
+struct CheckpointConfig {
+  bool enabled = false;
+  long long every_steps = 0;
+  double every_time = 0.0;  // [s]
+  int keep = 2;
+};
+
 struct OutputConfig {
   std::filesystem::path dir = "out";
   long long every_steps = 0;  // > 0: every N steps
@@ -170,6 +179,7 @@ struct OutputConfig {
   RenderSettings render_settings;
   BoundaryHeightConfig boundary_height;
   DispersionConfig dispersion;
+  CheckpointConfig checkpoint;
 };
 
 struct NumericsConfig {
