@@ -151,8 +151,14 @@ std::vector<OscillatorRun> run_oscillator_cases(const OscillatorStudyPlan& plan)
       if (!plan.quiet)
         std::fprintf(stderr, "rwmi study oscillator: %s realization %d: %s\n", shape.c_str(), r,
                      run.reused ? "finished run reused" : "running");
-      if (!run.reused) run_one(scene, run.dir, plan);
-      measure_run(scene, run);
+      try {
+        if (!run.reused) run_one(scene, run.dir, plan);
+        measure_run(scene, run);
+      } catch (const NumericalError& e) {
+        run.failure = e.what();
+        std::fprintf(stderr, "rwmi study oscillator: %s realization %d stopped: %s\n",
+                     shape.c_str(), r, e.what());
+      }
       runs.push_back(run);
     }
   return runs;
@@ -161,7 +167,8 @@ std::vector<OscillatorRun> run_oscillator_cases(const OscillatorStudyPlan& plan)
 void write_runs_table(const std::vector<OscillatorRun>& runs, const fs::path& file) {
   std::string text =
       "shape,realization,steps,wall_time_s,ms_per_step,peak_body_speed,stroke,particle_re,"
-      "lattice_velocity,max_fluid_mass_change,ledger_balanced,max_overlap_ratio,reused,dir\n";
+      "lattice_velocity,max_fluid_mass_change,ledger_balanced,max_overlap_ratio,reused,status,"
+      "dir\n";
   for (const OscillatorRun& r : runs) {
     char row[512];
     std::snprintf(row, sizeof row, "%s,%d,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3g,%d,%.4g,%d,",
@@ -170,7 +177,10 @@ void write_runs_table(const std::vector<OscillatorRun>& runs, const fs::path& fi
                   r.peak_body_speed, r.stroke, r.particle_reynolds, r.lattice_velocity,
                   r.max_fluid_mass_change, r.ledger_balanced ? 1 : 0, r.max_overlap_ratio,
                   r.reused ? 1 : 0);
-    text += row + r.dir.string() + "\n";
+    // The error text without commas, so that the row keeps its columns.
+    std::string status = r.failure.empty() ? "ok" : "failed: " + r.failure;
+    std::replace(status.begin(), status.end(), ',', ';');
+    text += row + status + "," + r.dir.string() + "\n";
   }
   io::write_text_atomically(file, text);
 }

@@ -27,6 +27,7 @@ struct OscillatorRun {
   std::filesystem::path shape_file;
   double equivalent_radius = 0.0;  // R of the bodies [m]
   bool reused = false;
+  std::string failure;  // non-empty: the run stopped with this numerical error (exit 3)
   double wall_s = 0.0;  // the run's own wall time (summary.json)
   long long steps = 0;
   double peak_body_speed = 0.0;        // max |<u_p>| over the output times [m/s]
@@ -42,7 +43,8 @@ struct OscillatorRun {
 // source tree; InputError for another name.
 std::filesystem::path oscillator_shape_file(const std::string& shape);
 
-// Runs (or reuses) every realization of every shape; throws InputError / NumericalError.
+// Runs (or reuses) every realization of every shape. A run that stops with a NumericalError
+// (exit 3) is recorded in its `failure` and the others go on; InputError is thrown.
 std::vector<OscillatorRun> run_oscillator_cases(const OscillatorStudyPlan& plan);
 
 // <out>/runs.csv: one row per realization with the figures above.

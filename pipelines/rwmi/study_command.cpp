@@ -124,7 +124,13 @@ study::OscillatorAnalysisInput oscillator_input(const std::vector<OscillatorRun>
     shape.name = name;
     shape.shape_file = oscillator_shape_file(name);
     for (const OscillatorRun& r : runs)
-      if (r.shape == name) shape.realizations.push_back(r.dir);
+      if (r.shape == name && r.failure.empty()) shape.realizations.push_back(r.dir);
+    if (shape.realizations.empty()) {
+      std::fprintf(stderr,
+                   "rwmi study oscillator: no finished run of %s, left out of the analysis\n",
+                   name.c_str());
+      continue;
+    }
     in.shapes.push_back(shape);
   }
   in.radius = runs.empty() ? 5e-3 : runs.front().equivalent_radius;
@@ -142,8 +148,12 @@ int run_oscillator_study(OscillatorArguments& a) {
   plan.realizations = a.realizations > 0 ? a.realizations : plan.quick ? 1 : 3;
   const std::vector<OscillatorRun> runs = run_oscillator_cases(plan);
   write_runs_table(runs, plan.out / "runs.csv");
-  print_table(study::analyse_oscillator(oscillator_input(runs, a)), plan.out.string(),
-              !a.no_charts);
+  const study::OscillatorAnalysisInput input = oscillator_input(runs, a);
+  if (!input.shapes.empty())
+    print_table(study::analyse_oscillator(input), plan.out.string(), !a.no_charts);
+  // A run that blew up is not a result: the study says so with exit 3 (runs.csv names it).
+  for (const OscillatorRun& r : runs)
+    if (!r.failure.empty()) return kExitNumerical;
   return kExitOk;
 }
 
