@@ -41,6 +41,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/io/checkpoint.hpp"
+#include "tests/support/settling_pair_scene.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -53,32 +54,11 @@ constexpr int kBodies = 2;
 // Two bodies settling onto each other through an LBM fluid with solute (all couplings), 60
 // steps, outputs and checkpoints every 10 steps, bodies.csv every 5, snapshots every 30.
 std::string kill_scene() {
-  json s = json::parse(R"({
-    "domain": {"min": [0, 0, 0], "max": [0.016, 0.016, 0.02], "dx": 1e-3,
-               "boundaries": "reflecting"},
-    "fluid": {"model": "lbm", "density": 960, "viscosity": 6.0417e-5,
-              "boundaries": {"x_min": "no_slip", "x_max": "no_slip", "y_min": "no_slip",
-                             "y_max": "no_slip", "z_min": "no_slip", "z_max": "no_slip"}},
-    "particles": {
-      "materials": [{"name": "nylon", "density": 3000, "normal_stiffness": 20000,
-                     "restitution": 0.5, "friction": 0.3}],
-      "gravity": [0, 0, -9.81],
-      "bodies": [{"shape": "ball", "position": [0.008, 0.008, 0.004]},
-                 {"shape": "A", "position": [0.0085, 0.0075, 0.0115]}]
-    },
-    "solute": {"diffusion": 1e-7, "total_mass": 1e-6, "seed": 3,
-               "sources": [{"type": "box", "min": [0.001, 0.001, 0.001],
-                            "max": [0.015, 0.015, 0.019], "count": 4000}]},
-    "output": {"every_steps": 10, "fields": ["concentration", "velocity", "density", "solid"],
-               "bodies": {"every_steps": 5},
-               "render": {"every": 30, "size": [64, 64], "movie": false},
-               "checkpoint": {"every_steps": 10}},
-    "numerics": {"dt": 0.0005, "steps": 60}
-  })");
-  const std::string data = std::string(RWMI_SOURCE_DIR) + "/data/particles/";
-  s["particles"]["shapes"] =
-      json::array({{{"name", "ball"}, {"file", data + "sphere.json"}, {"equivalent_radius", 0.003}},
-                   {{"name", "A"}, {"file", data + "A.json"}, {"equivalent_radius", 0.003}}});
+  nlohmann::json s =
+      rwmi_testing::settling_pair_scene(std::string(RWMI_SOURCE_DIR) + "/data/particles");
+  s["output"]["bodies"] = {{"every_steps", 5}};
+  s["output"]["render"] = {{"every", 30}, {"size", {64, 64}}, {"movie", false}};
+  s["output"]["checkpoint"] = {{"every_steps", 10}};
   return s.dump(1);
 }
 

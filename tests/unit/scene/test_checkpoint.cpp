@@ -20,6 +20,7 @@
 #include "solver/scene/run_checkpoint.hpp"
 #include "solver/scene/scene_parser.hpp"
 #include "solver/scene/simulation.hpp"
+#include "tests/support/settling_pair_scene.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 #include "tests/unit/scene/scene_test_helpers.hpp"
 
@@ -82,27 +83,8 @@ json dem_solute_scene() {
 // Two free bodies settling through a lattice-Boltzmann fluid with solute, onto each other:
 // fluid-particle (links, q warm starts, refill) and solute-particle couplings, DEM contacts.
 json all_couplings_scene() {
-  json s = json::parse(R"({
-    "domain": {"min": [0, 0, 0], "max": [0.016, 0.016, 0.02], "dx": 1e-3,
-               "boundaries": "reflecting"},
-    "fluid": {"model": "lbm", "density": 960, "viscosity": 6.0417e-5,
-              "boundaries": {"x_min": "no_slip", "x_max": "no_slip", "y_min": "no_slip",
-                             "y_max": "no_slip", "z_min": "no_slip", "z_max": "no_slip"}},
-    "particles": {
-      "materials": [{"name": "nylon", "density": 3000, "normal_stiffness": 20000,
-                     "restitution": 0.5, "friction": 0.3}],
-      "gravity": [0, 0, -9.81],
-      "bodies": [{"shape": "ball", "position": [0.008, 0.008, 0.004]},
-                 {"shape": "A", "position": [0.0085, 0.0075, 0.0115]}]
-    },
-    "solute": {"diffusion": 1e-7, "total_mass": 1e-6, "seed": 3,
-               "sources": [{"type": "box", "min": [0.001, 0.001, 0.001],
-                            "max": [0.015, 0.015, 0.019], "count": 4000}]},
-    "output": {"every_steps": 10, "fields": ["concentration", "velocity", "density", "solid"],
-               "checkpoint": {"every_steps": 15, "keep": 10}},
-    "numerics": {"dt": 0.0005, "steps": 60}
-  })");
-  s["particles"]["shapes"] = json::array({shape("ball", "sphere", 0.003), shape("A", "A", 0.003)});
+  json s = rwmi_testing::settling_pair_scene(std::string(RWMI_SOURCE_DIR) + "/data/particles");
+  s["output"]["checkpoint"] = {{"every_steps", 15}, {"keep", 10}};
   return s;
 }
 
