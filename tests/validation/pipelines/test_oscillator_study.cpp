@@ -49,7 +49,7 @@ double number(const std::vector<std::pair<std::string, std::string>>& row, const
   return 0.0;
 }
 
-TEST(OscillatorStudy, QuickStudyOfAllShapes) {
+TEST(OscillatorStudy, QuickStudyOfTheSphereAndAToC) {
   const fs::path out = rwmi_testing::unique_temp_dir("rwmi_oscillator_quick");
   const std::string command = "'" RWMI_BINARY
                               "' study oscillator --quick --shapes sphere,A,B,C -q --out '" +
