@@ -210,6 +210,15 @@ BoundaryHeightConfig read_boundary_height(const json& value, const Scene& scene)
   return b;
 }
 
+// The `every_time` interval of object o [s]: positive and at least one step numerics.dt.
+double step_interval(JsonObject& o, const Scene& scene) {
+  const double t = o.number("every_time", Range::positive("s"));
+  if (t < scene.numerics.dt * (1 - 1e-9))
+    throw InputError(o.key_path("every_time"), format_number(t),
+                     "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
+  return t;
+}
+
 // output.dispersion: `true`, or {enabled, every_steps | every_time, direction}. Needs a solute;
 // the direction defaults to the oscillation's (particles.oscillation), else x.
 DispersionConfig read_dispersion(const json& value, const Scene& scene, const OutputConfig& out) {
@@ -233,11 +242,8 @@ DispersionConfig read_dispersion(const json& value, const Scene& scene, const Ou
       d.every_time = 0.0;
     }
     if (o.has("every_time")) {
-      d.every_time = o.number("every_time", Range::positive("s"));
+      d.every_time = step_interval(o, scene);
       d.every_steps = 0;
-      if (d.every_time < scene.numerics.dt * (1 - 1e-9))
-        throw InputError(o.key_path("every_time"), format_number(d.every_time),
-                         "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
     }
     if (o.has("direction")) {
       const Vec3 v = o.vec3("direction", Range::any(""));
@@ -260,10 +266,7 @@ CheckpointConfig read_checkpoint(const json& value, const Scene& scene) {
     throw InputError("output.checkpoint", show(value),
                      "exactly one of output.checkpoint.every_steps or .every_time [s]");
   if (o.has("every_time")) {
-    c.every_time = o.number("every_time", Range::positive("s"));
-    if (c.every_time < scene.numerics.dt * (1 - 1e-9))
-      throw InputError("output.checkpoint.every_time", format_number(c.every_time),
-                       "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
+    c.every_time = step_interval(o, scene);
   } else {
     c.every_steps = o.integer("every_steps", 1, kMaxSteps);
   }
@@ -283,10 +286,7 @@ OutputConfig read_output(const json& value, const Scene& scene) {
     throw InputError("output.every_time", show(value.at("every_time")),
                      "either output.every_steps or output.every_time, not both");
   if (o.has("every_time")) {
-    out.every_time = o.number("every_time", Range::positive("s"));
-    if (out.every_time < scene.numerics.dt * (1 - 1e-9))
-      throw InputError("output.every_time", format_number(out.every_time),
-                       "an interval >= numerics.dt = " + format_number(scene.numerics.dt) + " s");
+    out.every_time = step_interval(o, scene);
   } else {
     out.every_steps =
         o.integer_or("every_steps", std::max(1LL, scene.numerics.steps / 10), 1, kMaxSteps);
