@@ -9,23 +9,12 @@
 #include <vector>
 
 #include "solver/common/error.hpp"
+#include "solver/io/csv_series.hpp"
 #include "solver/scene/run_summary.hpp"
 
 namespace rwmi::vis {
 
 namespace {
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string f;
-  while (std::getline(in, f, ',')) {
-    f.erase(0, f.find_first_not_of(" \t\r"));
-    f.erase(f.find_last_not_of(" \t\r") + 1);
-    out.push_back(f);
-  }
-  return out;
-}
 
 std::size_t column_of(const std::vector<std::string>& header, const std::string& name,
                       const std::string& csv) {
@@ -51,7 +40,7 @@ Series read_csv_series(const std::string& csv, const std::string& x_column,
   std::string line;
   if (!in || !std::getline(in, line))
     throw InputError(csv, "unreadable", "a readable CSV file with a header row");
-  const auto header = split_csv(line);
+  const auto header = io::split_csv_line(line);
   const std::size_t xc = column_of(header, x_column, csv), yc = column_of(header, y_column, csv);
   Series s;
   s.name = y_column;
@@ -59,7 +48,7 @@ Series read_csv_series(const std::string& csv, const std::string& x_column,
   while (std::getline(in, line)) {
     ++row;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto f = split_csv(line);
+    const auto f = io::split_csv_line(line);
     double x = 0, y = 0;
     if (!parse(f, xc, x))
       throw InputError(csv + ":" + std::to_string(row), line, "a number in column " + x_column);

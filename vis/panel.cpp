@@ -20,23 +20,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/io/csv_series.hpp"
 #include "vis/offscreen.hpp"
 
 namespace rwmi::vis {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    field.erase(0, field.find_first_not_of(" \t\r"));
-    field.erase(field.find_last_not_of(" \t\r") + 1);
-    fields.push_back(field);
-  }
-  return fields;
-}
 
 bool parse_double(const std::string& s, double& out) {
   char* end = nullptr;
@@ -160,7 +149,7 @@ std::vector<TimedImage> read_snapshot_index(const std::string& run_dir) {
   std::vector<TimedImage> frames;
   std::string line;
   while (std::getline(in, line)) {
-    const auto f = split_csv_line(line);
+    const auto f = io::split_csv_line(line);
     double t;
     if (f.size() == 3 && parse_double(f[1], t)) frames.push_back({(dir / f[2]).string(), t});
   }
@@ -192,7 +181,7 @@ std::vector<TimedImage> image_sequence_from_csv(const std::string& csv) {
   std::vector<TimedImage> seq;
   std::string line;
   while (std::getline(in, line)) {
-    const auto f = split_csv_line(line);
+    const auto f = io::split_csv_line(line);
     double t;
     if (f.size() >= 2 && parse_double(f[1], t)) {
       const fs::path p(f[0]);

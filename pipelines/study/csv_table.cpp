@@ -1,5 +1,7 @@
 #include "pipelines/study/csv_table.hpp"
 
+#include "solver/io/csv_series.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -8,18 +10,6 @@
 #include "solver/common/error.hpp"
 
 namespace rwmi::study {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    field.erase(0, field.find_first_not_of(" \t\r"));
-    field.erase(field.find_last_not_of(" \t\r") + 1);
-    out.push_back(field);
-  }
-  return out;
-}
 
 namespace {
 
@@ -48,7 +38,7 @@ CsvTable CsvTable::read(const std::filesystem::path& path,
                      "a CSV file with the header row " + joined(required));
   CsvTable t;
   t.path_ = path;
-  t.names_ = split_csv_line(line);
+  t.names_ = io::split_csv_line(line);
   for (const auto& name : required) {
     bool found = false;
     for (const auto& n : t.names_) found = found || n == name;
@@ -61,7 +51,7 @@ CsvTable CsvTable::read(const std::filesystem::path& path,
   while (std::getline(in, line)) {
     ++row;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = split_csv_line(line);
+    const auto cells = io::split_csv_line(line);
     const std::string where = path.string() + ":" + std::to_string(row);
     if (cells.size() != t.names_.size())
       throw InputError(

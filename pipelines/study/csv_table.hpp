@@ -24,7 +24,4 @@ class CsvTable {
   std::size_t rows_ = 0;
 };
 
-// Splits one CSV line at commas, trimming blanks and a trailing carriage return.
-std::vector<std::string> split_csv_line(const std::string& line);
-
 }  // namespace rwmi::study

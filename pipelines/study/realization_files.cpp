@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<std::string> header_columns(const char* header) {
-  return split_csv_line(header);
+  return io::split_csv_line(header);
 }
 
 // Sorts one frame's layers by z and rejects a layer listed twice.

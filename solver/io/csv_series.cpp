@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 #include "solver/common/error.hpp"
 #include "solver/common/temporary_name.hpp"
@@ -76,6 +77,18 @@ std::string csv_number(double value) {
     if (std::strtod(text, nullptr) == value) break;
   }
   return text;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) {
+    field.erase(0, field.find_first_not_of(" \t\r"));
+    field.erase(field.find_last_not_of(" \t\r") + 1);
+    out.push_back(field);
+  }
+  return out;
 }
 
 }  // namespace rwmi::io

@@ -44,4 +44,7 @@ class CsvSeries {
 // Numbers for a CSV cell: the shortest "%.17g" form that reads back as the same double.
 std::string csv_number(double value);
 
+// Splits one CSV line at commas, trimming blanks and a trailing carriage return from each field.
+std::vector<std::string> split_csv_line(const std::string& line);
+
 }  // namespace rwmi::io
