@@ -1,23 +1,18 @@
 #pragma once
 // The two per-realization files of the oscillating-bed runs (paper §4), written by the run's
-// observer and read by the analysis. One folder per realization:
-//   profile_z.csv    step,time,z,mass: one row per output step per lattice z-layer, every
-//                    layer at every step (layer centre z [m], solute mass in the layer [kg]).
-//   dispersion.csv   step,time,u_fluid,u_particle,solid_fraction,solute_mass,fluid_mass_change:
-//                    one row per output step; u_fluid = fluid velocity along the oscillation
-//                    direction averaged over the liquid volume, u_particle = body velocity along
-//                    it averaged over the particle volume [m/s], solid volume fraction φ, solute
-//                    mass in the domain [kg], fluid mass change since the start [kg].
+// observer (output.dispersion; formats in solver/scene/dispersion_files.hpp) and read by the
+// analysis. One folder per realization.
 #include <filesystem>
 #include <vector>
 
+#include "solver/scene/dispersion_files.hpp"
+
 namespace rwmi::study {
 
-inline constexpr const char* kProfileFile = "profile_z.csv";
-inline constexpr const char* kDispersionFile = "dispersion.csv";
-inline constexpr const char* kProfileHeader = "step,time,z,mass";
-inline constexpr const char* kDispersionHeader =
-    "step,time,u_fluid,u_particle,solid_fraction,solute_mass,fluid_mass_change";
+using scene::kDispersionFile;
+using scene::kDispersionHeader;
+using scene::kProfileFile;
+using scene::kProfileHeader;
 
 // The z-profile of one output step: layer centres (increasing) and the solute mass in each.
 struct ProfileFrame {

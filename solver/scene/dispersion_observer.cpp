@@ -4,15 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "solver/scene/dispersion_files.hpp"
+
 namespace rwmi::scene {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr const char* kProfileHeader = "step,time,z,mass";
-constexpr const char* kDispersionHeader =
-    "step,time,u_fluid,u_particle,solid_fraction,solute_mass,fluid_mass_change";
 
 // Mean of u . d over the nodes the bodies do not cover (all nodes without a solid map).
 double mean_fluid_velocity(const FluidFields& fluid, const Vec3& d) {
@@ -72,8 +70,8 @@ DispersionObserver::DispersionObserver(const Scene& scene, const fs::path& dir)
 
 void DispersionObserver::start(const StepView& view) {
   (void)view;
-  profile_ = std::make_unique<io::CsvSeries>(dir_ / "profile_z.csv", kProfileHeader);
-  velocities_ = std::make_unique<io::CsvSeries>(dir_ / "dispersion.csv", kDispersionHeader);
+  profile_ = std::make_unique<io::CsvSeries>(dir_ / kProfileFile, kProfileHeader);
+  velocities_ = std::make_unique<io::CsvSeries>(dir_ / kDispersionFile, kDispersionHeader);
 }
 
 void DispersionObserver::save_state(StateWriter& out) const {
@@ -83,8 +81,8 @@ void DispersionObserver::save_state(StateWriter& out) const {
 
 void DispersionObserver::resume(const StepView& view, StateReader& in) {
   (void)view;
-  profile_ = std::make_unique<io::CsvSeries>(dir_ / "profile_z.csv", in);
-  velocities_ = std::make_unique<io::CsvSeries>(dir_ / "dispersion.csv", in);
+  profile_ = std::make_unique<io::CsvSeries>(dir_ / kProfileFile, in);
+  velocities_ = std::make_unique<io::CsvSeries>(dir_ / kDispersionFile, in);
 }
 
 void DispersionObserver::observe(const StepView& view) {
