@@ -3,33 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "pipelines/rwmi/oscillator_scenes.hpp"
-#include "pipelines/rwmi/scene_input.hpp"
+#include "pipelines/rwmi/scene_run.hpp"
+#include "pipelines/study/realization_files.hpp"
 #include "solver/common/error.hpp"
 #include "solver/common/json_text.hpp"
 #include "solver/io/atomic_file.hpp"
-#include "solver/scene/module_plan.hpp"
-#include "solver/scene/run.hpp"
+#include "solver/scene/dispersion_files.hpp"
 #include "solver/scene/scene_parser.hpp"
-#include "vis/snapshot_observer.hpp"
 
 namespace rwmi {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-const std::vector<std::string> kStudyShapes = {"sphere", "A", "B", "C", "D"};
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The scene of one realization: the embedded scene with this shape, placement and solute
 // seeds = the realization, the output folder, realization 1 alone rendering snapshots; then
@@ -50,48 +38,23 @@ scene::Scene realization_scene(const OscillatorStudyPlan& plan, const std::strin
 
 // A run counts as finished when its summary exists and it ran exactly this scene.
 bool finished_run(const scene::Scene& scene, const fs::path& dir) {
-  if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "dispersion.csv")) return false;
-  return read_file(dir / "scene.json") == scene.source.dump(2) + "\n";
+  for (const fs::path& file :
+       {dir / "summary.json", dir / scene::kDispersionFile, dir / "scene.json"})
+    if (!fs::exists(file)) return false;
+  return read_input_file(dir / "scene.json", "scene.json of " + dir.string()) ==
+         scene.source.dump(2) + "\n";
 }
 
-void run_one(const scene::Scene& scene, const fs::path& dir, const OscillatorStudyPlan& plan) {
+void run_one(const scene::Scene& scene, const OscillatorStudyPlan& plan) {
   scene::RunOptions options;
   if (plan.threads >= 0) options.threads = plan.threads;
   if (plan.quiet) options.log = nullptr;
-  scene::check_memory_fits(scene::make_plan(scene));
-  prepare_output_dir(dir);
-  const auto observers = vis::make_scene_observers(scene, dir);
-  std::vector<scene::Observer*> views;
-  for (const auto& o : observers) views.push_back(o.get());
-  scene::run_scene(scene, options, views);
-}
-
-struct VelocitySeries {
-  std::vector<double> time, u_fluid, u_particle, solid_fraction, fluid_mass_change;
-};
-
-VelocitySeries read_velocities(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);  // header
-  VelocitySeries s;
-  while (std::getline(in, line)) {
-    double v[7];
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4],
-                    &v[5], &v[6]) != 7)
-      continue;  // a partial last line of an interrupted run
-    s.time.push_back(v[1]);
-    s.u_fluid.push_back(v[2]);
-    s.u_particle.push_back(v[3]);
-    s.solid_fraction.push_back(v[4]);
-    s.fluid_mass_change.push_back(v[6]);
-  }
-  return s;
+  run_with_vis_observers(scene, options, prepare_run(scene, options));
 }
 
 // Peak-to-peak of the bed's displacement (the trapezoidal integral of <u_p>) over the last
 // period of the run.
-double last_period_stroke(const VelocitySeries& s, double period) {
+double last_period_stroke(const study::DispersionSeries& s, double period) {
   if (s.time.size() < 2) return 0.0;
   std::vector<double> x(s.time.size(), 0.0);
   for (std::size_t i = 1; i < x.size(); ++i)
@@ -107,14 +70,15 @@ double last_period_stroke(const VelocitySeries& s, double period) {
 }
 
 void measure_run(const scene::Scene& scene, OscillatorRun& run) {
-  const nlohmann::json summary =
-      parse_json_strict(read_file(run.dir / "summary.json"), (run.dir / "summary.json").string());
+  const fs::path summary_file = run.dir / "summary.json";
+  const nlohmann::json summary = parse_json_strict(
+      read_input_file(summary_file, summary_file.string()), summary_file.string());
   run.wall_s = summary.value("wall_time_s", 0.0);
   run.steps = summary.value("steps", 0LL);
   run.ledger_balanced = summary["ledger"].value("balanced", false);
   if (summary.contains("bodies"))
     run.max_overlap_ratio = summary["bodies"].value("max_overlap_ratio", 0.0);
-  const VelocitySeries s = read_velocities(run.dir / "dispersion.csv");
+  const study::DispersionSeries s = study::read_dispersion(run.dir);
   for (double u : s.u_particle) run.peak_body_speed = std::max(run.peak_body_speed, std::abs(u));
   const double period = scene.bodies.forces.oscillation.period;
   run.stroke = last_period_stroke(s, period > 0 ? period : s.time.empty() ? 0.0 : s.time.back());
@@ -132,7 +96,8 @@ void measure_run(const scene::Scene& scene, OscillatorRun& run) {
 }  // namespace
 
 fs::path oscillator_shape_file(const std::string& shape) {
-  if (std::find(kStudyShapes.begin(), kStudyShapes.end(), shape) == kStudyShapes.end())
+  if (std::find(kOscillatorShapes.begin(), kOscillatorShapes.end(), shape) ==
+      kOscillatorShapes.end())
     throw InputError("--shapes", "\"" + shape + "\"", "sphere, A, B, C or D (comma-separated)");
   return fs::path(oscillator_scene_dir()) / ".." / ".." / "data" / "particles" / (shape + ".json");
 }
@@ -152,7 +117,7 @@ std::vector<OscillatorRun> run_oscillator_cases(const OscillatorStudyPlan& plan)
         std::fprintf(stderr, "rwmi study oscillator: %s realization %d: %s\n", shape.c_str(), r,
                      run.reused ? "finished run reused" : "running");
       try {
-        if (!run.reused) run_one(scene, run.dir, plan);
+        if (!run.reused) run_one(scene, plan);
         measure_run(scene, run);
       } catch (const NumericalError& e) {
         run.failure = e.what();

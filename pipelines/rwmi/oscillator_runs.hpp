@@ -9,9 +9,12 @@
 
 namespace rwmi {
 
+// The shapes of the paper's study, in its order.
+inline const std::vector<std::string> kOscillatorShapes = {"sphere", "A", "B", "C", "D"};
+
 struct OscillatorStudyPlan {
   bool quick = false;
-  std::vector<std::string> shapes = {"sphere", "A", "B", "C", "D"};
+  std::vector<std::string> shapes = kOscillatorShapes;
   int realizations = 3;
   std::filesystem::path out = "study_oscillator";
   std::vector<std::string> overrides;  // --set key.path=value, applied to every run

@@ -1,9 +1,7 @@
 // rwmi run [SCENE] [--set key.path=value ...] [--out DIR] [--threads N] [--restart DIR]: runs a
 // scene (the embedded default scene when SCENE is omitted) and writes its outputs, or continues
 // it from its newest checkpoint.
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -12,11 +10,9 @@
 
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/scene_input.hpp"
+#include "pipelines/rwmi/scene_run.hpp"
 #include "solver/common/log.hpp"
-#include "solver/common/temporary_name.hpp"
-#include "solver/scene/module_plan.hpp"
 #include "solver/scene/run.hpp"
-#include "vis/snapshot_observer.hpp"
 
 namespace rwmi {
 
@@ -54,15 +50,9 @@ int run(const RunArguments& args) {
   if (args.threads >= 0) options.threads = args.threads;
   if (args.quiet) options.log = nullptr;
   if (!args.restart.empty()) restart_options(args, options);
-  const std::filesystem::path dir = scene::run_output_dir(scene, options);
-  scene::check_memory_fits(scene::make_plan(scene));  // before the folder is created
-  prepare_output_dir(dir);
+  const std::filesystem::path dir = prepare_run(scene, options);
   if (!args.quiet) std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
-  // The solver renders nothing itself: snapshots and the movie are observers of the run.
-  const auto observers = vis::make_scene_observers(scene, dir);
-  std::vector<scene::Observer*> views;
-  for (const auto& o : observers) views.push_back(o.get());
-  scene::run_scene(scene, options, views);
+  run_with_vis_observers(scene, options, dir);
   return kExitOk;
 }
 

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include "pipelines/rwmi/oscillator_runs.hpp"
 #include "pipelines/study/csv_table.hpp"
 #include "pipelines/study/oscillator_analysis.hpp"
+#include "solver/io/csv_series.hpp"
 
 namespace rwmi {
 namespace {
@@ -53,7 +53,7 @@ study::OscillatorAnalysisInput analysis_input(const AnalyseArguments& a) {
     study::ShapeRuns runs;
     runs.name = name;
     runs.shape_file = files.count(name) ? files[name] : dir / (name + ".json");
-    for (const auto& folder : study::split_csv_line(folders))
+    for (const auto& folder : io::split_csv_line(folders))
       if (!folder.empty()) runs.realizations.push_back(folder);
     if (!fs::is_regular_file(runs.shape_file))
       throw InputError("shape file of " + name, runs.shape_file.string(),
@@ -99,21 +99,19 @@ int analyse(const AnalyseArguments& a) {
 
 // --- rwmi study oscillator ---------------------------------------------------------------
 
+// "sphere,A,B,C,D": the default of --shapes.
+std::string joined_shapes() {
+  std::string text;
+  for (const std::string& s : kOscillatorShapes) text += (text.empty() ? "" : ",") + s;
+  return text;
+}
+
 struct OscillatorArguments {
   OscillatorStudyPlan plan;
-  std::string shapes = "sphere,A,B,C,D";
-  int realizations = 0;  // 0: the tier's default (quick 1, full 3)
+  std::string shapes = joined_shapes();  // --shapes
+  int realizations = 0;                  // 0: the tier's default (quick 1, full 3)
   bool no_charts = false;
 };
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
 
 // The runs of each shape, in the order of --shapes, as the analysis' input.
 study::OscillatorAnalysisInput oscillator_input(const std::vector<OscillatorRun>& runs,
@@ -141,7 +139,9 @@ study::OscillatorAnalysisInput oscillator_input(const std::vector<OscillatorRun>
 
 int run_oscillator_study(OscillatorArguments& a) {
   OscillatorStudyPlan& plan = a.plan;
-  plan.shapes = split_list(a.shapes);
+  plan.shapes.clear();
+  for (const std::string& name : io::split_csv_line(a.shapes))
+    if (!name.empty()) plan.shapes.push_back(name);
   if (plan.shapes.empty())
     throw InputError("--shapes", "\"" + a.shapes + "\"", "sphere, A, B, C or D (comma-separated)");
   for (const std::string& s : plan.shapes) oscillator_shape_file(s);  // names checked first
