@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "solver/common/pose.hpp"
 #include "solver/common/vec.hpp"
 
 namespace rwmi {
@@ -30,6 +31,10 @@ class StateWriter {
   }
   void put(const Vec3& v) { append(v.data(), 3 * sizeof(double)); }
   void put(const Eigen::Quaterniond& q) { append(q.coeffs().data(), 4 * sizeof(double)); }
+  void put(const Pose& p) {
+    put(p.position);
+    put(p.orientation);
+  }
   void put(const std::string& text);
   // A vector of plain values: its length, then its elements.
   template <class T>
@@ -80,6 +85,12 @@ class StateReader {
   }
   Vec3 get_vec3();
   Eigen::Quaterniond get_quat();
+  Pose get_pose() {
+    Pose p;
+    p.position = get_vec3();
+    p.orientation = get_quat();
+    return p;
+  }
   std::string get_string();
   // A length written by put_vector, checked against what is left (elements of `element` bytes).
   std::size_t get_length(std::size_t element);

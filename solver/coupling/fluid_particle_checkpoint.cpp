@@ -7,10 +7,7 @@ namespace {
 
 void put_kinematics(StateWriter& out, const BodyKinematics& k) {
   out.put<std::uint64_t>(k.size());
-  for (const Pose& p : k.pose) {
-    out.put(p.position);
-    out.put(p.orientation);
-  }
+  for (const Pose& p : k.pose) out.put(p);
   out.put_vector(k.shape);
   out.put_vector(k.centre);
   out.put_vector(k.velocity);
@@ -22,10 +19,7 @@ BodyKinematics get_kinematics(StateReader& in, std::size_t bodies) {
   BodyKinematics k;
   in.expect(in.get<std::uint64_t>(), bodies, "the number of bodies of the last mapping");
   k.pose.resize(bodies);
-  for (Pose& p : k.pose) {
-    p.position = in.get_vec3();
-    p.orientation = in.get_quat();
-  }
+  for (Pose& p : k.pose) p = in.get_pose();
   k.shape = in.get_vector<int>();
   k.centre = in.get_vec3_vector();
   k.velocity = in.get_vec3_vector();

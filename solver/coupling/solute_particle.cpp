@@ -63,7 +63,8 @@ SurfaceProjection surface_point(const Metaball& m, const Vec3& x) {
   s.converged = cross.found;
   return s;
 }
-// Periodic images as unwrapped_end does it (half = +inf on a non-periodic axis: no change).
+// Periodic images as StepBodies::unwrap_to makes them, one axis branch-free (half = +inf on a
+// non-periodic axis: no change).
 inline double unwrap_axis(double p, double f, double length, double half) {
   f = f - p > half ? f - length : f;
   return p - f > half ? f + length : f;
@@ -78,22 +79,6 @@ inline int clamped_to_last(double l, double last) {
 
 // ---------------------------------------------------------------------------------------------
 // Per-particle work.
-
-namespace {
-
-// Smallest-distance periodic image of x_f relative to x_p on periodic axes (the walk wraps x_f
-// into the box; the segment must be the step actually taken).
-Vec3 unwrapped_end(const Vec3& xp, Vec3 xf, const SoluteDomain& domain) {
-  for (int a = 0; a < 3; ++a) {
-    if (!domain.periodic(a)) continue;
-    const double length = domain.hi[a] - domain.lo[a];
-    if (xf[a] - xp[a] > 0.5 * length) xf[a] -= length;
-    if (xp[a] - xf[a] > 0.5 * length) xf[a] += length;
-  }
-  return xf;
-}
-
-}  // namespace
 
 struct SoluteBodyInteraction::ParticleScratch {
   SoluteBodyStats stats;
@@ -179,7 +164,10 @@ bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i
                                                ParticleScratch& work) const {
   const Vec3 xp(p.x_prev[i], p.y_prev[i], p.z_prev[i]);
   const Vec3 xf_stored = p.position(i);
-  const Vec3 xf = unwrapped_end(xp, xf_stored, domain_);
+  // The smallest-distance periodic image of x_f relative to x_p (the walk wraps x_f into the
+  // box; the segment must be the step actually taken).
+  Vec3 xf = xf_stored;
+  StepBodies::unwrap_to(xf, xp, domain_);
   const BodySpan candidates = bodies.candidates(xp.cwiseMin(xf), xp.cwiseMax(xf), work.candidates);
   int hit = -1;
   bool hit_start_inside = false, any_start_inside = false;
@@ -285,7 +273,7 @@ std::int32_t near_occupied(const NearGrid& g, double x, double y, double z) {
 }  // namespace
 
 // First pass over particles [from, from + count): the offsets (ascending) of those with x_p or
-// x_f (the periodic image unwrapped_end gives) in an occupied cell of the fine grid. The others
+// x_f (its periodic image nearest x_p) in an occupied cell of the fine grid. The others
 // lie outside every body's bounding sphere at t and t + dt: type I, which classify_and_treat
 // would leave alone without counting anything. Branch-free, so that it vectorises.
 std::size_t SoluteBodyInteraction::collect_near(const SoluteParticles& p, std::size_t from,

@@ -164,7 +164,7 @@ void Simulation::step_fluid() {
 // a moving body's surface where it is not yet, or no longer.) The field of t_m is copied here.
 void Simulation::keep_walk_velocity() {
   if (step_ % scene_.numerics.solute_every != 0) return;
-  auto field = std::get<LatticeVelocityFieldF>(sampler_);
+  const auto& field = std::get<LatticeVelocityFieldF>(sampler_);
   const float* from[3] = {field.ux, field.uy, field.uz};
   const auto n = static_cast<std::size_t>(grid_.n[0]) * grid_.n[1] * grid_.n[2];
   for (int a = 0; a < 3; ++a) {
@@ -173,6 +173,12 @@ void Simulation::keep_walk_velocity() {
     const float* src = from[a];
     for_each_cell(static_cast<index_t>(n), [=](index_t i) { to[i] = src[i]; });
   }
+  point_walk_sampler_at_kept_velocity();
+}
+
+// The walk's sampler: the lattice field's grid and units over the kept copy.
+void Simulation::point_walk_sampler_at_kept_velocity() {
+  auto field = std::get<LatticeVelocityFieldF>(sampler_);
   field.ux = walk_velocity_[0].data();
   field.uy = walk_velocity_[1].data();
   field.uz = walk_velocity_[2].data();

@@ -104,6 +104,7 @@ class Simulation {
   void setup_solute_bodies();
   void setup_fluid_bodies();
   void keep_walk_velocity();
+  void point_walk_sampler_at_kept_velocity();
   void save_walk_interval(StateWriter& out) const;
   void restore_walk_interval(StateReader& in);
   void check_solutes() const;

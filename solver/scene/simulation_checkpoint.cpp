@@ -156,27 +156,17 @@ void Simulation::restore_state(StateReader& in) {
 // the lattice velocity of its start are part of the state.
 void Simulation::save_walk_interval(StateWriter& out) const {
   if (step_ % scene_.numerics.solute_every == 0) return;
-  for (std::size_t b = 0; b < poses_before_.size(); ++b) {
-    out.put(poses_before_.pose[b].position);
-    out.put(poses_before_.pose[b].orientation);
-  }
+  for (const Pose& p : poses_before_.pose) out.put(p);
   if (!fluid_) return;
   for (const auto& u : walk_velocity_) out.put_vector(u);
 }
 
 void Simulation::restore_walk_interval(StateReader& in) {
   if (step_ % scene_.numerics.solute_every == 0) return;
-  for (std::size_t b = 0; b < poses_before_.size(); ++b) {
-    poses_before_.pose[b].position = in.get_vec3();
-    poses_before_.pose[b].orientation = in.get_quat();
-  }
+  for (Pose& p : poses_before_.pose) p = in.get_pose();
   if (!fluid_) return;
   for (auto& u : walk_velocity_) u = in.get_vector<float>();
-  auto field = std::get<LatticeVelocityFieldF>(sampler_);
-  field.ux = walk_velocity_[0].data();
-  field.uy = walk_velocity_[1].data();
-  field.uz = walk_velocity_[2].data();
-  walk_sampler_ = field;
+  point_walk_sampler_at_kept_velocity();
 }
 
 }  // namespace rwmi::scene
