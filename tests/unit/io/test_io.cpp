@@ -130,7 +130,7 @@ TEST(VtiWriter, FloatColumnsAndBadComponentCount) {
   reader->Update();
   EXPECT_EQ(reader->GetOutput()->GetPointData()->GetArray("density")->GetComponent(5, 0), 1.5);
 
-  NodeField two{"bad", "1", {}, {rho.data(), rho.data()}};  // 2 components: invalid
+  NodeField two{"bad", "1", {}, {rho.data(), rho.data()}, {}};  // 2 components: invalid
   EXPECT_THROW(write_vti(dir / "bad.vti", grid, {two}, 0.0), std::invalid_argument);
   EXPECT_FALSE(fs::exists(dir / "bad.vti"));
   EXPECT_FALSE(has_temporary(dir));

@@ -14,6 +14,7 @@
 #include "solver/common/error.hpp"
 #include "solver/lbm/d3q19.hpp"
 #include "solver/lbm/lbm_solver.hpp"
+#include "tests/unit/lbm/lbm_test_helpers.hpp"
 
 namespace rwmi::lbm {
 namespace {
@@ -112,10 +113,7 @@ TEST(MovingWalls, FastEqualsReferenceForEveryRule) {
         s[0]->step();
         s[1]->step();
       }
-      double worst = 0;
-      for (index_t n = 0; n < s[0]->node_count(); ++n)
-        for (int i = 0; i < kQ; ++i)
-          worst = std::max(worst, std::abs(s[0]->population(i, n) - s[1]->population(i, n)));
+      const double worst = testing::largest_population_difference(*s[0], *s[1]);
       EXPECT_LT(worst, 1e-13) << static_cast<int>(rule);
       for (int g = 0; g < 2; ++g) {
         EXPECT_LT((s[0]->link_momentum()[g] - s[1]->link_momentum()[g]).norm(), 1e-13);

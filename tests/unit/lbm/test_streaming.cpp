@@ -6,6 +6,7 @@
 
 #include "solver/lbm/d3q19.hpp"
 #include "solver/lbm/lbm_solver.hpp"
+#include "tests/unit/lbm/lbm_test_helpers.hpp"
 
 namespace rwmi::lbm {
 namespace {
@@ -45,9 +46,7 @@ double max_difference(LbmConfig c, const std::vector<std::uint8_t>* solid, long 
     fast->step();
     ref->step();
     if (s % 7 != 0 && s != steps && s != steps - 1) continue;
-    for (index_t n = 0; n < fast->node_count(); ++n)
-      for (int i = 0; i < kQ; ++i)
-        worst = std::max(worst, std::abs(fast->population(i, n) - ref->population(i, n)));
+    worst = std::max(worst, testing::largest_population_difference(*fast, *ref));
   }
   for (int f = 0; f < 7; ++f)
     worst =
@@ -162,10 +161,7 @@ TEST(Streaming, FastEqualsReferenceWithParticleLinks) {
     s[0]->step();
     s[1]->step();
   }
-  double worst = 0;
-  for (index_t n = 0; n < s[0]->node_count(); ++n)
-    for (int i = 0; i < kQ; ++i)
-      worst = std::max(worst, std::abs(s[0]->population(i, n) - s[1]->population(i, n)));
+  const double worst = testing::largest_population_difference(*s[0], *s[1]);
   EXPECT_LT(worst, kDoubleTol);
   EXPECT_LT((s[0]->link_momentum()[0] - s[1]->link_momentum()[0]).norm(), kDoubleTol);
 }

@@ -6,16 +6,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/support/csv_rows.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 #include "tests/unit/pipelines/study_synthetic.hpp"
 
@@ -140,26 +139,6 @@ TEST(RwmiStudyCli, BadInputNamesTheFolder) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
-// Column `name` of every data row of a CSV file.
-std::vector<std::string> column(const fs::path& file, const std::string& name) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
-  const auto at = std::find(header.begin(), header.end(), name) - header.begin();
-  std::vector<std::string> values;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (long k = 0; k <= at && std::getline(row, cell, ','); ++k) {
-    }
-    values.push_back(cell);
-  }
-  return values;
-}
-
 // The quick oscillator case shortened to 0.08 s (100 steps, 10 dispersion samples) with a band
 // of 6 layers (so that every sigma is resolved): a smoke test of the runs and the analysis.
 TEST(RwmiStudyCli, OscillatorRunsAnalysesAndReusesFinishedRuns) {
@@ -171,17 +150,22 @@ TEST(RwmiStudyCli, OscillatorRunsAnalysesAndReusesFinishedRuns) {
       " --set solute.sources.0.min=[0,0,0.084] --set solute.sources.0.max=[0.12,0.12,0.096]";
   Result r = rwmi(args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(column(out / "runs.csv", "shape"), (std::vector<std::string>{"sphere", "A"}));
-  EXPECT_EQ(column(out / "runs.csv", "reused"), (std::vector<std::string>{"0", "0"}));
-  EXPECT_EQ(column(out / "runs.csv", "ledger_balanced"), (std::vector<std::string>{"1", "1"}));
-  EXPECT_EQ(column(out / "table1.csv", "shape"), (std::vector<std::string>{"sphere", "A"}));
-  for (const std::string& u : column(out / "runs.csv", "peak_body_speed"))
+  EXPECT_EQ(rwmi_testing::csv_column(out / "runs.csv", "shape"),
+            (std::vector<std::string>{"sphere", "A"}));
+  EXPECT_EQ(rwmi_testing::csv_column(out / "runs.csv", "reused"),
+            (std::vector<std::string>{"0", "0"}));
+  EXPECT_EQ(rwmi_testing::csv_column(out / "runs.csv", "ledger_balanced"),
+            (std::vector<std::string>{"1", "1"}));
+  EXPECT_EQ(rwmi_testing::csv_column(out / "table1.csv", "shape"),
+            (std::vector<std::string>{"sphere", "A"}));
+  for (const std::string& u : rwmi_testing::csv_column(out / "runs.csv", "peak_body_speed"))
     EXPECT_GT(std::stod(u), 1e-3);  // the bed moves (0.4 m/s^2 for 0.08 s: ~0.03 m/s free)
   for (const char* shape : {"sphere", "A"})
     EXPECT_EQ(line_count(out / "runs" / shape / "r1" / "dispersion.csv"), 12);  // t = 0 .. 0.08
   r = rwmi(args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(column(out / "runs.csv", "reused"), (std::vector<std::string>{"1", "1"}));
+  EXPECT_EQ(rwmi_testing::csv_column(out / "runs.csv", "reused"),
+            (std::vector<std::string>{"1", "1"}));
   r = rwmi("study oscillator --quick --shapes sphere,E --out " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--shapes"), std::string::npos) << r.output;

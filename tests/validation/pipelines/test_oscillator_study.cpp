@@ -8,43 +8,22 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <algorithm>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/support/csv_rows.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// Rows of a CSV file as maps column -> text.
-std::vector<std::vector<std::pair<std::string, std::string>>> read_csv(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-  std::vector<std::vector<std::pair<std::string, std::string>>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream r(line);
-    std::vector<std::pair<std::string, std::string>> row;
-    std::string c;
-    for (std::size_t k = 0; k < header.size() && std::getline(r, c, ','); ++k)
-      row.emplace_back(header[k], c);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using rwmi_testing::CsvRow;
 
-double number(const std::vector<std::pair<std::string, std::string>>& row, const std::string& key) {
-  for (const auto& [k, v] : row)
-    if (k == key) return std::stod(v);
+double number(const CsvRow& row, const std::string& key) {
+  const auto it = row.find(key);
+  if (it != row.end()) return std::stod(it->second);
   ADD_FAILURE() << "no column " << key;
   return 0.0;
 }
@@ -56,7 +35,7 @@ TEST(OscillatorStudy, QuickStudyOfTheSphereAndAToC) {
                               out.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
-  const auto runs = read_csv(out / "runs.csv");
+  const auto runs = rwmi_testing::read_csv_rows(out / "runs.csv");
   ASSERT_EQ(runs.size(), 4u);
   for (const auto& r : runs) {
     EXPECT_EQ(number(r, "ledger_balanced"), 1.0);
@@ -68,7 +47,7 @@ TEST(OscillatorStudy, QuickStudyOfTheSphereAndAToC) {
     EXPECT_GT(number(r, "peak_body_speed"), 0.02);
     EXPECT_LT(number(r, "peak_body_speed"), 0.064);
   }
-  const auto table = read_csv(out / "table1.csv");
+  const auto table = rwmi_testing::read_csv_rows(out / "table1.csv");
   ASSERT_EQ(table.size(), 4u);
   for (const auto& r : table) {
     EXPECT_GT(number(r, "sigma2_slope"), 0.0);  // the band spreads
