@@ -1,2 +1,3 @@
 add_subdirectory(study)
+add_subdirectory(pareto)
 add_subdirectory(rwmi)

@@ -24,7 +24,7 @@ configure_file(oscillator_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/oscillator_s
 add_executable(rwmi main.cpp scene_input.cpp scene_run.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   oscillator_runs.cpp ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp ${RWMI_COMMAND_SOURCES})
 target_link_libraries(rwmi PRIVATE rwmi_options CLI11::CLI11)
-foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis study)
+foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis study pareto)
   if(TARGET rwmi_${lib})
     target_link_libraries(rwmi PRIVATE rwmi::${lib})
   endif()
