@@ -55,4 +55,10 @@ std::string describe_available_memory() {
   return std::string(text) + " (" + source + ")";
 }
 
+double peak_resident_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) * 1024.0;  // Linux reports KiB
+}
+
 }  // namespace rwmi

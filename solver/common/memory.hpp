@@ -11,5 +11,8 @@ namespace rwmi {
 double available_memory_bytes();
 // "12.3 GiB available (MemAvailable)" -- the number and which limit set it.
 std::string describe_available_memory();
+// The peak resident set size of this process so far (getrusage ru_maxrss) in bytes; what
+// `rwmi check`'s memory estimate is compared against (docs/benchmarks.md).
+double peak_resident_bytes();
 
 }  // namespace rwmi

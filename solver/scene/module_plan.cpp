@@ -11,31 +11,27 @@ namespace rwmi::scene {
 
 namespace {
 
-// Bytes per solute particle: x, y, z (double) and id (uint64).
-constexpr double kParticleBytes = 4 * 8.0;
+// The estimate's terms follow the data structures (bytes per particle, per node, per body); the
+// constants of the program and of off-screen rendering are measured (heaptrack and peak RSS of
+// the shipped scenes, docs/benchmarks.md "Memory"), and tests/validation/scene/
+// test_memory_estimate.cpp checks the whole estimate against the peak resident size of every
+// shipped scene within 20 %.
+constexpr double kMiB = 1024.0 * 1024.0;
 
 void add_memory(ModulePlan& plan, const std::string& what, double bytes) {
   plan.memory.emplace_back(what, bytes);
   plan.memory_bytes += bytes;
 }
 
-void estimate_memory(const Scene& scene, ModulePlan& plan) {
-  const double nodes = static_cast<double>(scene.domain.node_count());
+void estimate_solute_memory(const Scene& scene, ModulePlan& plan) {
+  if (!plan.rwm) return;
   const double particles = static_cast<double>(scene.solute.particle_count());
-  if (plan.rwm) add_memory(plan, "solute particles (x, y, z, id)", kParticleBytes * particles);
-  if (plan.lbm) {
-    const auto& c = scene.fluid.lbm;
-    const double value = c.precision == lbm::Precision::kFloat ? 4.0 : 8.0;
-    const double lattices = c.streaming == lbm::Streaming::kFast ? 1.0 : 2.0;
-    add_memory(plan, "lbm populations (19 per node)", nodes * 19 * value * lattices);
-    // SI density + velocity (double) kept by the solver, and the solid flags.
-    add_memory(plan, "lbm density, velocity and flags", nodes * (4 * 8.0 + 1.0));
-  }
-  if (plan.bin_concentration)
-    // double field + float32 copy for VTK + LZ4 buffer of about the same size.
-    add_memory(plan, "concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
-  if (scene.output.write_velocity && !plan.lbm)
-    add_memory(plan, "velocity field and its output copy", nodes * 3 * (8.0 + 4.0 + 4.0));
+  add_memory(plan, "solute particles (x, y, z, id)", 32.0 * particles);
+  if (plan.solute_particle_coupling)
+    add_memory(plan, "solute positions at the step's start (solute-body step)", 24.0 * particles);
+  if (plan.lbm)
+    // sort_by_cell before sampling the lattice velocity: keys, order, one gathered array, ids.
+    add_memory(plan, "solute cell sort (lattice velocity sampling)", 24.0 * particles);
   if (scene.output.solute_cloud_enabled) {
     const double k = scene.output.solute_cloud_subsample > 0
                          ? std::min<double>(particles, scene.output.solute_cloud_subsample)
@@ -46,20 +42,88 @@ void estimate_memory(const Scene& scene, ModulePlan& plan) {
       bytes += particles * 16.0;  // hashes
     add_memory(plan, "solute particle cloud output", bytes);
   }
-  if (plan.dem) {
-    const double bodies = static_cast<double>(scene.bodies.initial.size());
-    // Rigid-body state and accumulators (~60 doubles), contact history (~12 contacts of ~25
-    // doubles), posed cores; the surface output: float points, velocity, ids, triangles.
-    add_memory(plan, "metaball particles (DEM state, contact history)", bodies * 3000.0);
-    if (scene.output.bodies_enabled && scene.output.body_surfaces) {
-      const double cells = scene.output.surface_cells;
-      const double vertices = 2.5 * cells * cells;  // closed mesh of a compact shape
-      add_memory(plan, "particle surface output", bodies * vertices * (24.0 + 8.0 + 3 * 8.0));
-    }
+}
+
+void estimate_lattice_memory(const Scene& scene, ModulePlan& plan) {
+  if (!plan.lbm) return;
+  const auto& n = scene.domain.cells;
+  const double nodes = static_cast<double>(scene.domain.node_count());
+  const auto& c = scene.fluid.lbm;
+  const double value = c.precision == lbm::Precision::kFloat ? 4.0 : 8.0;
+  const double lattices = c.streaming == lbm::Streaming::kFast ? 1.0 : 2.0;
+  add_memory(plan, "lbm populations (19 per node)", nodes * 19 * value * lattices);
+  // SI density + velocity (double) kept by the solver, and the solid flags.
+  add_memory(plan, "lbm density, velocity and flags", nodes * (4 * 8.0 + 1.0));
+  if (plan.rwm) add_memory(plan, "lattice velocity for the walk (float)", nodes * 3 * 4.0);
+  // Face links: up to 5 per face node, (node, direction, q) 16 bytes, a growing vector.
+  const double face_nodes = 2.0 * (double(n[0]) * n[1] + double(n[1]) * n[2] + double(n[0]) * n[2]);
+  add_memory(plan, "lbm boundary links", face_nodes * 5 * 16.0 * 2);
+  if (plan.fluid_particle_coupling) add_memory(plan, "solid map (body id per node)", nodes * 4.0);
+}
+
+void estimate_field_output_memory(const Scene& scene, ModulePlan& plan) {
+  const double nodes = static_cast<double>(scene.domain.node_count());
+  if (plan.bin_concentration)
+    // double field + float32 copy for VTK + LZ4 buffer of about the same size.
+    add_memory(plan, "concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
+  if (scene.output.write_velocity)
+    add_memory(plan, "velocity field and its output copy",
+               nodes * 3 * (plan.lbm ? 4.0 + 4.0 : 8.0));
+  const int scalars = (scene.output.write_density && plan.lbm ? 1 : 0) +
+                      (scene.output.write_solid && plan.fluid_particle_coupling ? 1 : 0);
+  if (scalars > 0) add_memory(plan, "density / solid output copies", nodes * scalars * 8.0);
+}
+
+void estimate_body_memory(const Scene& scene, ModulePlan& plan) {
+  if (!plan.dem) return;
+  const double bodies = static_cast<double>(scene.bodies.initial.size());
+  // Rigid-body state and accumulators (~60 doubles), contact history (~12 contacts of ~25
+  // doubles), posed cores.
+  add_memory(plan, "metaball particles (DEM state, contact history)", bodies * 3000.0);
+  if (scene.output.bodies_enabled && scene.output.body_surfaces) {
+    // Marching-cubes meshes of every body, their VTK copy and the compressed writer buffer:
+    // 780 bytes per surface cell squared (measured: 0.19 MiB a body at 16 cells).
+    const double cells = scene.output.surface_cells;
+    add_memory(plan, "particle surface output", bodies * cells * cells * 780.0);
   }
-  // The program, its shared libraries (VTK, OSMesa) and allocator slack: calibrated so that
-  // the default scene's estimate matches its measured peak resident size (162 MiB).
-  add_memory(plan, "program and libraries", 50.0 * 1024 * 1024);
+}
+
+// VTK's off-screen rendering through OSMesa (llvmpipe): a context with its shader code and
+// buffers (56 MiB measured, nearly independent of the lattice: the isosurface of a confined
+// solute is small), 0.18 MiB per drawn body surface, the frame buffer; a chart needs its own
+// context (50 MiB alone, 35 MiB more next to the snapshots' one).
+void estimate_rendering_memory(const Scene& scene, ModulePlan& plan) {
+  const bool snapshots = scene.output.render && scene.output.render_settings.enabled;
+  if (snapshots) {
+    const double nodes = static_cast<double>(scene.domain.node_count());
+    const double bodies = plan.dem ? static_cast<double>(scene.bodies.initial.size()) : 0.0;
+    const auto& r = scene.output.render_settings;
+    add_memory(plan, "snapshots (off-screen OpenGL context, isosurface, body surfaces)",
+               56.0 * kMiB + nodes * 4.0 + bodies * 0.18 * kMiB + double(r.width) * r.height * 8.0);
+  }
+  if (scene.output.boundary_height.enabled)
+    add_memory(plan, "boundary-height chart (off-screen OpenGL context)",
+               (snapshots ? 35.0 : 50.0) * kMiB);
+}
+
+void estimate_memory(const Scene& scene, ModulePlan& plan) {
+  estimate_solute_memory(scene, plan);
+  estimate_lattice_memory(scene, plan);
+  estimate_field_output_memory(scene, plan);
+  estimate_body_memory(scene, plan);
+  estimate_rendering_memory(scene, plan);
+  if (scene.output.checkpoint.enabled) {
+    // The state is serialised into one buffer before it is written: populations and particles.
+    double state = 0.0;
+    for (const auto& [what, bytes] : plan.memory)
+      if (what.rfind("lbm populations", 0) == 0 || what.rfind("solute particles", 0) == 0 ||
+          what.rfind("solute positions", 0) == 0)
+        state += bytes;
+    add_memory(plan, "checkpoint buffer", state);
+  }
+  // The program and its shared libraries (VTK, OSMesa, libgomp), thread stacks and allocator
+  // slack: the peak resident size of a run whose own data is a few MiB.
+  add_memory(plan, "program and libraries", 84.0 * kMiB);
 }
 
 std::string yes_no(bool on) {

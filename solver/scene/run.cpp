@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 
+#include "solver/common/memory.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/progress.hpp"
 #include "solver/common/timer.hpp"
@@ -247,6 +248,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (sim.fluid_bodies()) summary.fluid_bodies = sim.fluid_body_totals();
   summary.stages = sim.stages();
   summary.wall_s = wall_before + total.seconds();
+  summary.memory_estimate_bytes = plan.memory_bytes;
+  summary.peak_resident_bytes = peak_resident_bytes();
   io::write_text_atomically(dir / "summary.json", summary.to_json().dump(2) + "\n");
   if (options.log) std::fprintf(options.log, "%s", summary.text().c_str());
   return summary;

@@ -6,6 +6,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/rwm/solute_domain.hpp"
+#include "solver/scene/module_plan.hpp"
 
 namespace rwmi::scene {
 
@@ -144,6 +145,10 @@ std::string RunSummary::text() const {
                 steps, format_number(simulated_time_s).c_str(), wall_s, steps_per_s(),
                 solute_steps_per_s() / 1e6, threads, outputs);
   std::string out = line + stages.text(wall_s);
+  std::snprintf(line, sizeof line, "memory: peak resident %s, estimate %s\n",
+                format_bytes(peak_resident_bytes).c_str(),
+                format_bytes(memory_estimate_bytes).c_str());
+  out += line;
   if (bodies) out += body_text(*bodies, stages.seconds("dem"));
   if (solute_bodies) out += solute_body_text(*solute_bodies);
   if (fluid_bodies) out += fluid_body_text(*fluid_bodies);
@@ -157,18 +162,24 @@ std::string RunSummary::text() const {
 }
 
 nlohmann::json RunSummary::to_json() const {
-  nlohmann::json out = {{"steps", steps},
-                        {"simulated_time_s", simulated_time_s},
-                        {"wall_time_s", wall_s},
-                        {"stages", stages.to_json(wall_s)},
-                        {"snapshots", frames},
-                        {"movie", movie},
-                        {"solute_particle_steps", solute_steps},
-                        {"solute_particle_steps_per_s", solute_steps_per_s()},
-                        {"steps_per_s", steps_per_s()},
-                        {"threads", threads},
-                        {"output_steps", outputs},
-                        {"ledger", ledger_json(ledger)}};
+  nlohmann::json out = {
+      {"steps", steps},
+      {"simulated_time_s", simulated_time_s},
+      {"wall_time_s", wall_s},
+      {"stages", stages.to_json(wall_s)},
+      {"snapshots", frames},
+      {"movie", movie},
+      {"solute_particle_steps", solute_steps},
+      {"solute_particle_steps_per_s", solute_steps_per_s()},
+      {"steps_per_s", steps_per_s()},
+      {"threads", threads},
+      {"memory",
+       {{"estimate_bytes", memory_estimate_bytes},
+        {"peak_resident_bytes", peak_resident_bytes},
+        {"peak_over_estimate",
+         memory_estimate_bytes > 0 ? peak_resident_bytes / memory_estimate_bytes : 0.0}}},
+      {"output_steps", outputs},
+      {"ledger", ledger_json(ledger)}};
   if (bodies) out["bodies"] = body_json(*bodies, stages.seconds("dem"));
   if (solute_bodies) out["solute_bodies"] = solute_body_json(*solute_bodies);
   if (fluid_bodies) out["fluid_bodies"] = fluid_body_json(*fluid_bodies);

@@ -49,6 +49,9 @@ struct RunSummary {
   long long frames = 0;       // snapshots written by observers
   std::string movie;          // the movie file, when an observer encoded one
   int threads = 1;
+  // rwmi check's memory estimate (module_plan.hpp) and the measured peak resident size [bytes].
+  double memory_estimate_bytes = 0.0;
+  double peak_resident_bytes = 0.0;
   SoluteLedger ledger;
   std::optional<BodyTotals> bodies;
   // Solute-body interaction counts (scenes with solute and bodies; paper Fig. 2 cases).
