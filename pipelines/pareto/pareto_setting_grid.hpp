@@ -1,0 +1,25 @@
+#pragma once
+// Helpers for the random-walk, DEM and coupled cases of the pareto study: a sweep as the
+// cartesian product of named parameter lists, and reading a setting's values back.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipelines/pareto/pareto_case.hpp"
+
+namespace rwmi::pareto {
+
+// One swept parameter: its name and the values it takes (as the label shows them).
+using Axis = std::pair<std::string, std::vector<std::string>>;
+
+// Every combination of the axes' values, the first axis slowest; label "n=32 dt=1e-4".
+std::vector<Setting> setting_grid(const std::vector<Axis>& axes);
+
+// The value of `key` in the setting; throws std::invalid_argument when it has none.
+const std::string& setting_text(const Setting& s, const std::string& key);
+double setting_number(const Setting& s, const std::string& key);
+
+// Whether a double is finite and the setting therefore stable.
+Outcome outcome_of(double error, const std::string& detail);
+
+}  // namespace rwmi::pareto
