@@ -66,11 +66,11 @@ Case point_source_case(const std::string& name, const std::string& title, const 
   Case c;
   c.name = name;
   c.title = title;
-  c.reference = "analytic Gaussian, paper " + eq;
+  c.reference = "analytic Gaussian (paper " + eq + ")";
   c.error_measure =
-      "largest relative L2 difference of the binned concentration (2x2 central node lines "
-      "along x y z) from " +
-      eq + " at the nodes, over t = 0.02 0.05 0.1 s";
+      "largest relative L2 difference of the plane-averaged binned concentration along x y z "
+      "from " +
+      eq + " at the nodes over t = 0.02 0.05 0.1 s";
   c.settings = point_source_settings;
   c.run = [u, seed](const Setting& s, int threads) {
     return run_point_source_setting(s, threads, u, seed);
@@ -81,10 +81,10 @@ Case point_source_case(const std::string& name, const std::string& title, const 
 }  // namespace
 
 std::vector<Case> rwm_cases() {
-  return {point_source_case("rwm_point_source_no_flow", "RWM point source, no flow (Eq. 31)",
+  return {point_source_case("rwm_point_source_no_flow", "RWM point source without flow (Eq. 31)",
                             "Eq. 31", Vec3::Zero(), 20240531),
           point_source_case("rwm_point_source_constant_flow",
-                            "RWM point source, constant flow (Eq. 34)", "Eq. 34",
+                            "RWM point source in constant flow (Eq. 34)", "Eq. 34",
                             Vec3(1.0, 0.0, 0.0), 20240601)};
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pipelines/pareto/dem_reference_cases.hpp"
 #include "solver/common/error.hpp"
 #include "solver/dem/dem_system.hpp"
 
@@ -19,24 +20,16 @@ DemConfig box_config(double half) {
   return c;
 }
 
+// Head-on pair of spheres (pipelines/pareto/dem_reference_cases.hpp, shared with the pareto
+// study) at t_c / 400 (t_c = pi / omega_d, the contact duration): the half-step lag of the
+// dashpot velocity in velocity Verlet makes e err by ~1% at t_c / 150 for e = 0.2, ~0.4% here.
 double measured_restitution_pair(double e) {
-  DemConfig c = box_config(1.0);
-  c.materials[0].restitution = e;
-  c.materials[0].friction = 0.0;
-  DemSystem probe(c, {make_sphere_contact_shape(0.05)});
-  probe.add_body(0, 0, Vec3::Zero());
-  // t_c / 400 (t_c = pi sqrt(m_eff / k_n)): the half-step lag of the dashpot velocity in
-  // velocity Verlet makes e err by ~1% at t_c / 150 for e = 0.2, ~0.4% here.
-  const double m = probe.bodies().mass[0];
-  c.dt = M_PI * std::sqrt(0.5 * m / c.materials[0].normal_stiffness) / 400.0;
-  DemSystem dem(c, {make_sphere_contact_shape(0.05)});
-  dem.add_body(0, 0, Vec3(-0.06, 0, 0), Quat::Identity(), Vec3(0.5, 0, 0));
-  dem.add_body(0, 0, Vec3(0.06, 0, 0), Quat::Identity(), Vec3(-0.5, 0, 0));
-  const double v0 = 1.0;
-  for (int s = 0; s < 2000; ++s) dem.step();
-  const auto& b = dem.bodies();
-  EXPECT_EQ(dem.stats().contacts, 0u);
-  return (b.velocity[1].x() - b.velocity[0].x()) / v0;
+  pareto::BinaryCollisionSpec spec;
+  spec.restitution = e;
+  spec.dt = pareto::binary_contact_duration(spec) / 400.0;
+  const pareto::BinaryCollisionResult r = pareto::run_binary_collision(spec);
+  EXPECT_TRUE(r.separated);
+  return r.restitution;
 }
 
 TEST(ContactLaw, HeadOnRestitutionMatchesRequest) {
@@ -158,8 +151,7 @@ TEST(ContactLaw, NoEnergyDriftWithoutDamping) {
   DemSystem dem(c, {make_sphere_contact_shape(0.05)});
   for (int k = 0; k < 8; ++k)
     dem.add_body(0, 0, Vec3(-0.15 + 0.1 * (k % 4), -0.1 + 0.2 * (k / 4), 0.1 * (k % 3)),
-                     Quat::Identity(),
-                     Vec3(std::cos(1.3 * k), std::sin(2.1 * k), std::cos(0.7 * k)));
+                 Quat::Identity(), Vec3(std::cos(1.3 * k), std::sin(2.1 * k), std::cos(0.7 * k)));
   dem.compute_forces();
   const double e0 = dem.total_energy();
   // Energy scale: kinetic energy plus the potential energy above the floor.

@@ -26,13 +26,13 @@ target_compile_definitions(coupling_validation_driven_body PRIVATE
 # lattices are small (10^4-10^5 nodes), so a step is a chain of short parallel regions, and
 # under ctest -j2 on 2 cores (oversubscribed) libgomp's spinning threads cost 10-20x the work
 # (docs/fluid_particle.md "Cost note"); the physics asserted does not depend on it.
-set(FP_VALIDATION_SOURCES sphere_flow.cpp validate_sphere_array.cpp validate_galilean.cpp
+set(FP_VALIDATION_SOURCES validate_sphere_array.cpp validate_galilean.cpp
     validate_rotating_sphere.cpp validate_sphere_between_walls.cpp
     ${COUPLING_VALIDATION_OUTPUT})
 foreach(tier quick full)
   set(name coupling_validation_fluid_particle_${tier})
   add_executable(${name} ${FP_VALIDATION_SOURCES} fp_tier_${tier}.cpp)
-  target_link_libraries(${name} PRIVATE rwmi::coupling GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE rwmi::coupling rwmi::pareto GTest::gtest_main)
   gtest_discover_tests(${name} PROPERTIES LABELS ${tier} ENVIRONMENT OMP_WAIT_POLICY=passive
     DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -26,14 +26,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "pipelines/pareto/sphere_flow.hpp"
 #include "solver/common/error.hpp"
 #include "solver/common/timer.hpp"
 #include "tests/validation/coupling/fluid_particle_validation.hpp"
-#include "tests/validation/coupling/sphere_flow.hpp"
 #include "tests/validation/lbm/lbm_validation.hpp"
 #include "tests/validation/rwm/validation_output.hpp"
 
 namespace rwmi::validation {
+
+using pareto::CoupledSphere;
+using pareto::SphereMotion;
 namespace {
 
 constexpr double kPaperTau = 0.5006, kStableTau = 0.52;

@@ -15,13 +15,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "pipelines/pareto/sphere_flow.hpp"
 #include "solver/common/timer.hpp"
 #include "tests/validation/coupling/fluid_particle_validation.hpp"
-#include "tests/validation/coupling/sphere_flow.hpp"
 #include "tests/validation/lbm/lbm_validation.hpp"
 #include "tests/validation/rwm/validation_output.hpp"
 
 namespace rwmi::validation {
+
+using pareto::CoupledSphere;
+using pareto::run_until_steady;
+using pareto::SphereMotion;
 namespace {
 
 using lbm::validation::kPi;

@@ -5,7 +5,7 @@ set(FLUID_PARTICLE_SOURCES settling_sphere.cpp jeffery_orbit.cpp shape_settling.
     ${CMAKE_CURRENT_SOURCE_DIR}/../rwm/validation_output.cpp)
 foreach(tier quick full)
   rwmi_add_test(test_fluid_particle_validation_${tier} SOURCES ${FLUID_PARTICLE_SOURCES}
-    tier_${tier}.cpp DEPS rwmi::scene LABELS ${tier})
+    tier_${tier}.cpp DEPS rwmi::scene rwmi::pareto LABELS ${tier})
   target_compile_definitions(test_fluid_particle_validation_${tier} PRIVATE
     RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipelines/pareto/ten_cate_reference.hpp"
 #include "solver/scene/simulation.hpp"
 
 namespace rwmi::validation {
@@ -23,16 +24,7 @@ extern const FluidParticleTier kFluidParticleTier;
 
 // Validation 5: a sphere settling in a closed box vs ten Cate et al. (2002), case "E2" or "E4",
 // with numerics.bounce_back = rule ("ibb", "linear", "halfway"); cells: across the box.
-struct SettlingResult {
-  double u_max = 0.0;            // maximum settling velocity [m/s]
-  double t_max = 0.0;            // when it was reached [s]
-  double u_max_reference = 0.0;  // ten Cate's measurement
-  double relative_error = 0.0;
-  double mass_drift = 0.0;       // (fluid mass end - start) / start
-  unsigned long mismatches = 0;  // solid map vs f >= 1 at node centres, summed over the checks
-  int checks = 0;
-  double diameter_cells = 0.0;
-};
+using SettlingResult = pareto::SettlingResult;  // pipelines/pareto/ten_cate_reference.hpp
 SettlingResult run_ten_cate(const std::string& case_name, int cells, const std::string& rule);
 void validate_ten_cate(const std::string& case_name, double tolerance);
 void validate_ten_cate_convergence(const std::string& case_name, double tolerance);
@@ -44,12 +36,7 @@ void validate_jeffery_orbit();
 // Validation 6: shapes A-C settling: the maximum projected area ends perpendicular to gravity.
 void validate_shape_settling(const std::string& shape);
 
-// Shared by the cases (defined in settling_sphere.cpp): the solid map against f >= 1 at the node
-// centres now, mismatches summed over the checks.
-struct MapCheck {
-  unsigned long mismatches = 0;
-  int checks = 0;
-  void check(const scene::Simulation& sim);
-};
+// The solid map against f >= 1 at the node centres (pipelines/pareto/ten_cate_reference.hpp).
+using MapCheck = pareto::MapCheck;
 
 }  // namespace rwmi::validation

@@ -7,7 +7,8 @@
 //   E2: rho_f = 965 kg/m^3, mu = 0.212 Pa s, Re = 4.1,  u_inf = 0.060 m/s, u_max = 0.05718 m/s
 //   E4: rho_f = 960 kg/m^3, mu = 0.058 Pa s, Re = 31.9, u_inf = 0.128 m/s, u_max = 0.12224 m/s
 // The time step follows the lattice (acoustic scaling, u_max ~ 0.05 dx/dt for E4), so the
-// collision operator is the scene's default for the resulting tau.
+// collision operator is the scene's default for the resulting tau. The scene, the table and the
+// run: pipelines/pareto/ten_cate_reference.cpp (the pareto study's settling case runs the same).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,95 +18,23 @@
 #include <sstream>
 #include <vector>
 
+#include "pipelines/pareto/ten_cate_reference.hpp"
 #include "solver/common/error.hpp"
-#include "solver/scene/scene_parser.hpp"
 #include "tests/validation/fluid_particle/fluid_particle_validation.hpp"
 #include "tests/validation/rwm/validation_output.hpp"
 
 namespace rwmi::validation {
 
-using nlohmann::json;
-
-namespace {
-
-struct TenCateCase {
-  double fluid_density;  // [kg/m^3]
-  double viscosity;      // dynamic [Pa s]
-  double u_max;          // measured maximum settling velocity [m/s]
-  double dt_coarse;      // time step at 40 cells across [s]
-  double end_time;       // [s]: past the maximum, before the bottom contact
-};
-
-TenCateCase ten_cate_case(const std::string& name) {
-  if (name == "E2") return {965.0, 0.212, 0.05718, 2e-3, 2.0};
-  if (name == "E4") return {960.0, 0.058, 0.12224, 1e-3, 1.15};
-  throw std::invalid_argument("ten Cate case E2 or E4, not " + name);
-}
-
-constexpr double kDiameter = 0.015, kGap = 0.120;
-
-json ten_cate_scene(const TenCateCase& c, int cells, const std::string& rule) {
-  const double dx = 0.1 / cells;
-  const double dt = c.dt_coarse * 40.0 / cells;
-  json s = json::parse(R"({
-    "domain": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.16], "boundaries": "reflecting"},
-    "fluid": {"model": "lbm"},
-    "particles": {
-      "materials": [{"name": "nylon", "density": 1120, "normal_stiffness": 20000,
-                     "restitution": 0.5, "friction": 0.3}],
-      "gravity": [0, 0, -9.81],
-      "bodies": [{"shape": "sphere", "material": "nylon", "position": [0.05, 0.05, 0.0]}]
-    },
-    "output": {"dir": "out/fluid_particle_ten_cate", "every_steps": 1000000}
-  })");
-  s["domain"]["dx"] = dx;
-  s["fluid"]["density"] = c.fluid_density;
-  s["fluid"]["viscosity"] = c.viscosity / c.fluid_density;
-  s["particles"]["shapes"] =
-      json::array({{{"name", "sphere"},
-                    {"file", std::string(RWMI_SOURCE_DIR) + "/data/particles/sphere.json"},
-                    {"equivalent_radius", 0.5 * kDiameter}}});
-  s["particles"]["bodies"][0]["position"][2] = kGap + 0.5 * kDiameter;
-  s["numerics"] = {{"dt", dt},
-                   {"steps", static_cast<long>(std::lround(c.end_time / dt))},
-                   {"bounce_back", rule}};
-  return s;
-}
-
-}  // namespace
-
-void MapCheck::check(const scene::Simulation& sim) {
-  mismatches += sim.fluid_bodies()->mismatches(sim.body_kinematics());
-  ++checks;
-}
-
 SettlingResult run_ten_cate(const std::string& case_name, int cells, const std::string& rule) {
-  const TenCateCase c = ten_cate_case(case_name);
-  const scene::Scene scene = scene::build_scene(ten_cate_scene(c, cells, rule), ".");
-  scene::Simulation sim(scene);
-  const dem::RigidBodies& body = sim.dem()->bodies();
-  const long steps = scene.numerics.steps, sample = std::max(1L, steps / 200);
   std::ofstream csv(output_path("fluid_particle_ten_cate_" + case_name + "_" + rule + "_n" +
                                 std::to_string(cells) + ".csv"));
   csv << "time_s,z_m,velocity_z_m_s\n";
-  SettlingResult r;
-  MapCheck map;
-  map.check(sim);
-  for (long k = 1; k <= steps; ++k) {
-    sim.advance();
-    const double u = -body.velocity[0].z();
-    if (u > r.u_max) r.u_max = u, r.t_max = sim.time();
-    if (k % sample == 0) csv << sim.time() << ',' << body.position[0].z() << ',' << -u << '\n';
-    if (k % (steps / 8) == 0) map.check(sim);
-  }
-  const scene::FluidBodyTotals totals = sim.fluid_body_totals();
-  r.u_max_reference = c.u_max;
-  r.relative_error = r.u_max / c.u_max - 1.0;
-  r.mass_drift = totals.fluid_mass_end / totals.fluid_mass_start - 1.0;
-  r.mismatches = map.mismatches;
-  r.checks = map.checks;
-  r.diameter_cells = kDiameter / scene.domain.dx;
-  return r;
+  pareto::TenCateSpec spec;
+  spec.case_name = case_name;
+  spec.cells = cells;
+  spec.rule = rule;
+  spec.work_dir = output_path(".");
+  return pareto::run_ten_cate(spec, &csv);
 }
 
 namespace {
@@ -155,7 +84,7 @@ void validate_ten_cate_convergence(const std::string& case_name, double toleranc
   }
   write_summary("fluid_particle_ten_cate_" + case_name + "_convergence", fields.str());
   EXPECT_LT(std::abs(u[2] - u[1]), std::abs(u[1] - u[0]));
-  EXPECT_LT(std::abs(u[2] / ten_cate_case(case_name).u_max - 1.0), tolerance);
+  EXPECT_LT(std::abs(u[2] / pareto::ten_cate_u_max(case_name) - 1.0), tolerance);
 }
 
 // The three bounce-back rules on one case: each error reported, ibb (the default) the closest

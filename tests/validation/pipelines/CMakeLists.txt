@@ -1,3 +1,9 @@
+# The random-walk, DEM and coupled cases of the pareto study (issue 15) at their tiny sweep,
+# run directly: stable, errors bounded, the trade-offs (about 15 s).
+if(TARGET rwmi_pareto)
+  rwmi_add_test(test_pareto_cases SOURCES test_pareto_cases.cpp DEPS rwmi::pareto LABELS quick)
+endif()
+
 # The paper's §4 study as a process (issue 14): `rwmi study oscillator --quick` for all five
 # shapes, full tier only (minutes).
 if(NOT TARGET rwmi)

@@ -1,9 +1,10 @@
 #pragma once
 // One metaball sphere (f = a^2 / r^2, surface f = 1 at r = a) coupled to a D3Q19 lattice in
 // lattice units (dx = dt = rho0 = 1), for the fluid-particle validations of issue 11
-// (fluid_particle_validation.hpp). The sphere is fixed, spins in place, or translates at a
-// constant velocity; each step maps it (a moving one: at its new position), steps the fluid and
-// reads the hydrodynamic force and torque from the momentum exchange.
+// (tests/validation/coupling/fluid_particle_validation.hpp) and for the pareto
+// study's Zick & Homsy case (zick_homsy_reference.hpp). The sphere is fixed, spins in place, or
+// translates at a constant velocity; each step maps it (a moving one: at its new position), steps
+// the fluid and reads the hydrodynamic force and torque from the momentum exchange.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,7 +14,7 @@
 #include "solver/lbm/lbm_solver.hpp"
 #include "solver/shape/metaball.hpp"
 
-namespace rwmi::validation {
+namespace rwmi::pareto {
 
 struct SphereMotion {
   Vec3 centre = Vec3::Zero();    // lattice units, node i has its centre at i + 1/2
@@ -60,4 +61,4 @@ class CoupledSphere {
 long run_until_steady(CoupledSphere& s, const std::function<double(CoupledSphere&)>& monitor,
                       long interval, double rel_tol, long max_steps);
 
-}  // namespace rwmi::validation
+}  // namespace rwmi::pareto

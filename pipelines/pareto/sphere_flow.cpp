@@ -1,10 +1,10 @@
-#include "tests/validation/coupling/sphere_flow.hpp"
+#include "pipelines/pareto/sphere_flow.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace rwmi::validation {
+namespace rwmi::pareto {
 
 CoupledSphere::CoupledSphere(const lbm::LbmConfig& config, double radius,
                              const SphereMotion& motion, coupling::BounceBack rule)
@@ -84,4 +84,4 @@ long run_until_steady(CoupledSphere& s, const std::function<double(CoupledSphere
   throw std::runtime_error("not steady after " + std::to_string(max_steps) + " steps");
 }
 
-}  // namespace rwmi::validation
+}  // namespace rwmi::pareto
