@@ -10,12 +10,15 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-dem::ContactShape collision_shape(CollisionShape shape) {
-  if (shape == CollisionShape::kSphere) return dem::make_sphere_contact_shape(0.05);
+// The metaball's core is fitted once per process (the fit costs more than a collision).
+const dem::ContactShape& collision_shape(CollisionShape shape) {
+  static const dem::ContactShape sphere = dem::make_sphere_contact_shape(0.05);
+  if (shape == CollisionShape::kSphere) return sphere;
   // f = k / |x - x1|^2 + k / |x - x2|^2, x1,2 = (-+0.03, 0, 0), k = 9e-4 m^2: semi-axes
   // ~0.062 m along x and 0.03 m across; R_s = 0.01 m.
-  const Metaball target({Vec3(-0.03, 0, 0), Vec3(0.03, 0, 0)}, {9e-4, 9e-4});
-  return dem::contact_shape_from_metaball(target, 0.01);
+  static const dem::ContactShape metaball = dem::contact_shape_from_metaball(
+      Metaball({Vec3(-0.03, 0, 0), Vec3(0.03, 0, 0)}, {9e-4, 9e-4}), 0.01);
+  return metaball;
 }
 
 dem::DemConfig collision_config(const BinaryCollisionSpec& spec) {
@@ -42,18 +45,21 @@ double parabola_peak(double y0, double y1, double y2) {
   return curvature < 0 ? y1 - (y0 - y2) * (y0 - y2) / (8 * curvature) : y1;
 }
 
+// The pair's body mass, critical step, damping ratio and undamped contact frequency.
 struct PairSetup {
-  dem::ContactShape shape;
-  double mass = 0.0, zeta = 0.0, omega0 = 0.0;
+  const dem::ContactShape& shape;
+  double mass = 0.0, critical_dt = 0.0, zeta = 0.0, omega0 = 0.0;
 };
 
 PairSetup pair_setup(const BinaryCollisionSpec& spec) {
   PairSetup p{collision_shape(spec.shape)};
-  dem::DemSystem probe(collision_config(spec), {p.shape});
+  const dem::DemConfig config = collision_config(spec);
+  dem::DemSystem probe(config, {p.shape});
   probe.add_body(0, 0, Vec3::Zero());
   p.mass = probe.bodies().mass[0];
+  p.critical_dt = probe.critical_time_step();
   p.zeta = dem::damping_ratio_from_restitution(spec.restitution);
-  p.omega0 = std::sqrt(collision_config(spec).materials[0].normal_stiffness / (0.5 * p.mass));
+  p.omega0 = std::sqrt(config.materials[0].normal_stiffness / (0.5 * p.mass));  // m_eff = m/2
   return p;
 }
 
@@ -71,11 +77,7 @@ BinaryCollisionResult run_binary_collision(const BinaryCollisionSpec& spec) {
   r.contact_duration = kPi / (p.omega0 * std::sqrt(1.0 - p.zeta * p.zeta));
   r.max_overlap_reference = spec.approach_speed / p.omega0 *
                             std::exp(-p.zeta * std::acos(p.zeta) / std::sqrt(1 - p.zeta * p.zeta));
-  {
-    dem::DemSystem probe(config, {p.shape});
-    probe.add_body(0, 0, Vec3::Zero());
-    r.dt = spec.dt > 0 ? spec.dt : spec.dt_fraction * probe.critical_time_step();
-  }
+  r.dt = spec.dt > 0 ? spec.dt : spec.dt_fraction * p.critical_dt;
   config.dt = r.dt;
   config.safety = 1.0;
   dem::DemSystem dem(config, {p.shape});

@@ -36,6 +36,18 @@ std::vector<Setting> metaball_settings(Sweep sweep) {
                        {"dt_fraction", {"1", "0.5", "0.2", "0.1", "0.05", "0.02", "0.01"}}});
 }
 
+// The relative error of one collision; NaN when the bodies never separated.
+double collision_error(const BinaryCollisionResult& r, double e, Measure measure) {
+  if (!r.separated) return NAN;
+  return measure == Measure::kRestitution ? r.restitution / e - 1.0
+                                          : r.max_overlap / r.max_overlap_reference - 1.0;
+}
+
+// The larger magnitude; NaN wins (a failed collision makes the setting unstable).
+double worse(double a, double b) {
+  return std::isnan(a) || std::isnan(b) ? NAN : std::max(std::abs(a), std::abs(b));
+}
+
 Outcome run_collisions(const Setting& s, int threads, CollisionShape shape, Measure measure) {
   ScopedThreadCount scoped(threads);
   BinaryCollisionSpec spec;
@@ -46,21 +58,13 @@ Outcome run_collisions(const Setting& s, int threads, CollisionShape shape, Meas
   std::ostringstream detail;
   for (const double e : {0.2, 0.5, 0.8}) {
     spec.restitution = e;
-    double worst_e = 0.0, reference = e;
+    double worst_e = 0.0;
     for (const double phase : {0.0, 1.0 / 3.0, 2.0 / 3.0}) {
       spec.phase = phase;
-      const BinaryCollisionResult r = run_binary_collision(spec);
-      const double error = !r.separated ? NAN
-                           : measure == Measure::kRestitution
-                               ? r.restitution / e - 1.0
-                               : r.max_overlap / r.max_overlap_reference - 1.0;
-      if (measure == Measure::kOverlap) reference = r.max_overlap_reference;
-      worst_e = std::isnan(error) || std::isnan(worst_e) ? NAN : std::max(worst_e, std::abs(error));
+      worst_e = worse(worst_e, collision_error(run_binary_collision(spec), e, measure));
     }
-    worst = std::isnan(worst_e) || std::isnan(worst) ? NAN : std::max(worst, worst_e);
-    detail << (e == 0.2 ? "" : " ") << "e" << e << "_worst_error=" << worst_e
-           << (measure == Measure::kOverlap ? " delta_ref=" : "")
-           << (measure == Measure::kOverlap ? std::to_string(reference) : "");
+    worst = worse(worst, worst_e);
+    detail << (e == 0.2 ? "" : " ") << "e" << e << "_worst_error=" << worst_e;
   }
   return outcome_of(worst, detail.str());
 }

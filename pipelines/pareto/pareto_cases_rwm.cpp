@@ -26,10 +26,16 @@ std::vector<Setting> point_source_settings(Sweep sweep) {
       s.insert(s.end(), coarse.begin(), coarse.end());
       return s;
     }
-    case Sweep::kQuick:
-      return setting_grid({{"N", {"10000", "100000", "1000000"}},
-                           {"dt", {"2e-4", "1e-3"}},
-                           {"dx", {"1e-3", "2e-3"}}});
+    case Sweep::kQuick: {
+      // The paper's dt = 2e-4 s only up to N = 1e5 (it costs 5x the steps for the same error).
+      std::vector<Setting> s = setting_grid({{"N", {"10000", "100000", "1000000"}},
+                                             {"dt", {"1e-3"}},
+                                             {"dx", {"1e-3", "2e-3", "5e-3"}}});
+      const std::vector<Setting> paper_dt =
+          setting_grid({{"N", {"10000", "100000"}}, {"dt", {"2e-4"}}, {"dx", {"1e-3", "2e-3"}}});
+      s.insert(s.end(), paper_dt.begin(), paper_dt.end());
+      return s;
+    }
     case Sweep::kFull:
       break;
   }

@@ -19,7 +19,8 @@ std::vector<Setting> setting_grid(const std::vector<Axis>& axes);
 const std::string& setting_text(const Setting& s, const std::string& key);
 double setting_number(const Setting& s, const std::string& key);
 
-// Whether a double is finite and the setting therefore stable.
+// The outcome of a signed relative error: its magnitude, stable unless it is not finite (a NaN
+// from a run that went unstable).
 Outcome outcome_of(double error, const std::string& detail);
 
 }  // namespace rwmi::pareto
