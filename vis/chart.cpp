@@ -106,6 +106,10 @@ vtkSmartPointer<vtkImageData> render_line_chart_image(const ChartSpec& spec) {
   chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
   chart->GetLegend()->SetLabelSize(font);
 
+  // Log axes: the first render fits the axis ranges, after which VTK activates the log scale
+  // and re-caches the plots' (log) coordinates; only the second render draws them where the
+  // axes say (one render left log-log charts without their data).
+  if (spec.log_x || spec.log_y) window.render_rgb();
   return window.render_rgb();
 }
 

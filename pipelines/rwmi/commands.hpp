@@ -34,5 +34,7 @@ void run_reporting_errors(CommandStatus& status, Body&& body) {
 }
 
 void register_commands(CLI::App& app, CommandStatus& status);
+// `rwmi study pareto` and its hidden child `rwmi study pareto-one` (study_pareto.cpp).
+void register_study_pareto(CLI::App& study, CommandStatus& status);
 
 }  // namespace rwmi

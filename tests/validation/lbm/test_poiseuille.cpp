@@ -5,7 +5,7 @@
 // Lambda = 3/16 is exact for every tau. Checked to near machine precision.
 #include <gtest/gtest.h>
 
-#include "tests/validation/lbm/lbm_validation.hpp"
+#include "pipelines/pareto/lbm_reference_cases.hpp"
 
 namespace rwmi::lbm::validation {
 namespace {
@@ -14,27 +14,17 @@ constexpr int kH = 8;  // channel width in nodes
 
 // Runs to steady state and returns the largest |u_lbm(y) - u_exact(y) - u_s| / u_max.
 double profile_error(Collision op, double tau, double magic, double expected_slip_ratio) {
-  LbmConfig c = lattice_config({1, kH, 1}, tau, op);
-  c.trt_magic = magic;
-  c.faces[2].kind = c.faces[3].kind = BoundaryKind::kNoSlip;
-  const double g = 1e-6, nu = c.lattice_viscosity(), u_max = g * kH * kH / (8 * nu);
-  c.body_acceleration = Vec3(g, 0, 0);
-  auto s = LbmSolver::create(c);
-  // Slowest mode decays as exp(-nu pi^2 t / H^2): run until it is below 1e-16.
-  const long steps = std::lround(40.0 * kH * kH / (kPi * kPi * nu));
-  s->run(steps);
-  double worst = 0;
-  for (int j = 0; j < kH; ++j) {
-    const double y = j + 0.5;  // walls at y = 0 and y = H (domain faces)
-    const double exact = g / (2 * nu) * y * (kH - y);
-    const double u = velocity(*s, 0, j, 0).x();
-    worst = std::max(worst, std::abs(u - exact - expected_slip_ratio * u_max) / u_max);
-  }
-  return worst;
+  pareto::PoiseuilleSetup setup;
+  setup.width = kH;
+  setup.tau = tau;
+  setup.collision = op;
+  setup.trt_magic = magic;
+  setup.acceleration = 1e-6;
+  return pareto::profile_deviation(pareto::poiseuille_profile(setup), expected_slip_ratio);
 }
 
 double slip_ratio(double lambda) {
-  return (16 * lambda - 3) / (3.0 * kH * kH);
+  return pareto::poiseuille_slip_ratio(lambda, kH);
 }
 
 // Near machine precision: the steady state is reached to 1e-16 relative, and the remaining

@@ -2,32 +2,20 @@
 // exp(-2 nu k^2 t); periodic box, all operators, double and float storage.
 #include <gtest/gtest.h>
 
+#include "pipelines/pareto/lbm_reference_cases.hpp"
 #include "tests/validation/lbm/lbm_validation.hpp"
 
 namespace rwmi::lbm::validation {
 namespace {
 
-double kinetic_amplitude(const LbmSolver& s, int n) {
-  double e = 0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) e += velocity(s, i, j, 1).squaredNorm();
-  return std::sqrt(4 * e / (n * n));  // mean |u|^2 of the mode is U^2 / 4
-}
-
+// The measured decay rate over 2 nu k^2 (the Pareto study's Taylor-Green case runs the same).
 double measured_decay_rate(Collision op, Precision precision, int n, double tau) {
-  LbmConfig c = lattice_config({n, n, 3}, tau, op, precision);
-  auto s = LbmSolver::create(c);
-  const double k = 2 * kPi / n, nu = c.lattice_viscosity();
-  set_velocity_field(*s, [&](int i, int j, int) {
-    const double x = k * (i + 0.5), y = k * (j + 0.5);
-    return Vec3(0.02 * std::sin(x) * std::cos(y), -0.02 * std::cos(x) * std::sin(y), 0);
-  });
-  const long t1 = std::lround(0.05 / (nu * k * k)), t2 = std::lround(0.35 / (nu * k * k));
-  s->run(t1);
-  const double a1 = kinetic_amplitude(*s, n);
-  s->run(t2 - t1);
-  const double a2 = kinetic_amplitude(*s, n);
-  return std::log(a1 / a2) / (t2 - t1) / (2 * nu * k * k);
+  pareto::TaylorGreenSetup setup;
+  setup.n = n;
+  setup.tau = tau;
+  setup.collision = op;
+  setup.precision = precision;
+  return pareto::taylor_green_decay_ratio(setup);
 }
 
 TEST(TaylorGreen, DecayRateIsTwoNuKSquared) {
