@@ -20,6 +20,10 @@ std::string to_string(RunStatus status) {
   }
 }
 
+bool clearly_below(double error, double reference) {
+  return error < reference * (1 - kErrorResolution) - kErrorFloor;
+}
+
 bool measured(const Sample& s) {
   return s.status == RunStatus::kOk && std::isfinite(s.error) && std::isfinite(s.wall_time_s);
 }
@@ -29,7 +33,7 @@ std::vector<std::size_t> pareto_front(const std::vector<Sample>& samples) {
   for (std::size_t i = 0; i < samples.size(); ++i)
     if (measured(samples[i])) order.push_back(i);
   // By time, then error, then input order: a sample is on the front exactly when its error is
-  // below that of every sample before it.
+  // clearly below that of every sample before it.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     if (samples[a].wall_time_s != samples[b].wall_time_s)
       return samples[a].wall_time_s < samples[b].wall_time_s;
@@ -37,7 +41,8 @@ std::vector<std::size_t> pareto_front(const std::vector<Sample>& samples) {
   });
   std::vector<std::size_t> front;
   for (std::size_t i : order)
-    if (front.empty() || samples[i].error < samples[front.back()].error) front.push_back(i);
+    if (front.empty() || clearly_below(samples[i].error, samples[front.back()].error))
+      front.push_back(i);
   return front;
 }
 

@@ -30,9 +30,15 @@ struct Sample {
 // Whether a sample counts in the front and the selections: a finished run with a finite error.
 bool measured(const Sample& s);
 
+// Errors that agree to 1 % (or differ by less than 1e-12, round-off) are equal for the front:
+// a float run whose error matches the double one's to 1e-9 is not "more accurate" than it.
+constexpr double kErrorResolution = 0.01, kErrorFloor = 1e-12;
+// Whether `error` is below `reference` by more than that resolution.
+bool clearly_below(double error, double reference);
+
 // Indices of the measured samples on the Pareto front, by increasing wall time (and so by
-// decreasing error). A sample is off the front when another one is no slower and no less
-// accurate and strictly better in one of the two; of exact ties the first one is kept.
+// decreasing error). A sample is off the front when another one is no slower and not clearly
+// less accurate (clearly_below) -- of equal times and errors the first one is kept.
 std::vector<std::size_t> pareto_front(const std::vector<Sample>& samples);
 
 // The fastest measured sample with error <= max_error (of equal times the more accurate one);

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -128,6 +129,27 @@ void describe_failure(int status, bool timed_out, double limit, const std::strin
   s.error = std::numeric_limits<double>::quiet_NaN();
 }
 
+// A run shorter than this is repeated (at most kMaxRepeats times in all, within about this
+// much time) and timed by its fastest repeat: one run of a few milliseconds is mostly noise
+// (thread start-up, page faults, the other processes of a shared machine).
+constexpr double kRepeatBudget_s = 0.2;
+constexpr int kMaxRepeats = 10;
+
+double best_time_of_repeats(const Case& c, const Setting& setting, int threads, double first,
+                            int& runs) {
+  double best = first, spent = first;
+  runs = 1;
+  while (runs < kMaxRepeats && spent + best < kRepeatBudget_s) {
+    const Clock::time_point start = Clock::now();
+    c.run(setting, threads);
+    const double t = seconds_since(start);
+    best = std::min(best, t);
+    spent += t;
+    ++runs;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string to_string(Sweep sweep) {
@@ -199,12 +221,16 @@ int run_setting_here(const Case& c, Sweep sweep, std::size_t index, int threads)
   try {
     const Outcome o = c.run(settings[index], threads);
     s.wall_time_s = seconds_since(start);
+    int runs = 1;
+    if (o.stable)
+      s.wall_time_s = best_time_of_repeats(c, settings[index], threads, s.wall_time_s, runs);
     s.error = o.error;
     s.detail = o.detail;
     s.status = !o.stable                                ? RunStatus::kUnstable
                : std::isfinite(o.error) && o.error >= 0 ? RunStatus::kOk
                                                         : RunStatus::kFailed;
     if (o.stable && s.status == RunStatus::kFailed) s.detail = "error not a number; " + s.detail;
+    if (runs > 1) s.detail += " (time: best of " + std::to_string(runs) + " runs)";
   } catch (const NumericalError& e) {
     s = Sample{"", "", RunStatus::kUnstable, seconds_since(start), NAN, 0, e.what()};
   } catch (const InputError& e) {  // the solver's stability check refused the setting
@@ -226,9 +252,11 @@ int run_setting_here(const Case& c, Sweep sweep, std::size_t index, int threads)
 }
 
 std::filesystem::path own_executable() {
+  // Executing the link itself runs the very binary this process runs, even if the file was
+  // rebuilt or removed since (a readlink would name the new file, or "... (deleted)").
+  const std::filesystem::path self = "/proc/self/exe";
   std::error_code ec;
-  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path("rwmi") : p;
+  return std::filesystem::exists(self, ec) ? self : std::filesystem::path("rwmi");
 }
 
 Sample run_child_process(const std::vector<std::string>& argv, double time_limit_s,

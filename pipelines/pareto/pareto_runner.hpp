@@ -32,9 +32,10 @@ std::string result_line(const Sample& s);
 bool parse_result_line(const std::string& line, Sample& s);
 
 // Runs setting `index` of case `c` with `threads` OpenMP threads, timed, and prints its result
-// line on stdout. A NumericalError or InputError of the run is an unstable result, any other
-// exception a failed one. Returns the exit code of `rwmi study pareto-one` (0 when a result
-// line was printed).
+// line on stdout. A run shorter than 0.2 s is repeated (up to 10 runs within about 0.2 s) and
+// timed by its fastest repeat, the error taken from the first run. A NumericalError or InputError
+// of the run is an unstable result, any other exception a failed one. Returns the exit code of
+// `rwmi study pareto-one` (0 when a result line was printed).
 int run_setting_here(const Case& c, Sweep sweep, std::size_t index, int threads);
 
 // Peak resident memory of this process since its exec (VmHWM), MiB; 0 when unknown.
@@ -51,7 +52,8 @@ double own_peak_rss_mib();
 Sample run_child_process(const std::vector<std::string>& argv, double time_limit_s,
                          std::string* output = nullptr);
 
-// The path of the running program (/proc/self/exe).
+// The running program: /proc/self/exe, which execs this very binary even when the file has
+// been rebuilt since the study started.
 std::filesystem::path own_executable();
 
 struct StudyOptions {

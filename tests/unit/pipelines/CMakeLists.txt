@@ -36,3 +36,7 @@ if(TARGET rwmi)
   target_include_directories(test_crash_safety PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(test_crash_safety rwmi)
 endif()
+# The Pareto study's library (issue 15): front, files, child protocol and runner.
+if(TARGET rwmi_pareto)
+  rwmi_add_test(test_pareto SOURCES test_pareto.cpp DEPS rwmi::pareto LABELS unit)
+endif()
