@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -150,6 +151,16 @@ double best_time_of_repeats(const Case& c, const Setting& setting, int threads, 
   return best;
 }
 
+// A setting that ended without a measured error.
+Sample unfinished(RunStatus status, double wall_time_s, const std::string& detail) {
+  Sample s;
+  s.status = status;
+  s.wall_time_s = wall_time_s;
+  s.error = std::numeric_limits<double>::quiet_NaN();
+  s.detail = detail;
+  return s;
+}
+
 }  // namespace
 
 std::string to_string(Sweep sweep) {
@@ -232,17 +243,11 @@ int run_setting_here(const Case& c, Sweep sweep, std::size_t index, int threads)
     if (o.stable && s.status == RunStatus::kFailed) s.detail = "error not a number; " + s.detail;
     if (runs > 1) s.detail += " (time: best of " + std::to_string(runs) + " runs)";
   } catch (const NumericalError& e) {
-    s = Sample{"", "", RunStatus::kUnstable, seconds_since(start), NAN, 0, e.what()};
+    s = unfinished(RunStatus::kUnstable, seconds_since(start), e.what());
   } catch (const InputError& e) {  // the solver's stability check refused the setting
-    s = Sample{"",
-               "",
-               RunStatus::kUnstable,
-               seconds_since(start),
-               NAN,
-               0,
-               std::string("refused: ") + e.what()};
+    s = unfinished(RunStatus::kUnstable, seconds_since(start), std::string("refused: ") + e.what());
   } catch (const std::exception& e) {
-    s = Sample{"", "", RunStatus::kFailed, seconds_since(start), NAN, 0, e.what()};
+    s = unfinished(RunStatus::kFailed, seconds_since(start), e.what());
   }
   s.peak_rss_mib = own_peak_rss_mib();
   std::fflush(stderr);

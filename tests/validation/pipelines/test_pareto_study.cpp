@@ -2,9 +2,7 @@
 // every setting runs in its own child process, and the CSV it writes must carry the physics.
 // Quick tier: the tiny sweep (seconds). Full tier (RWMI_PARETO_FULL_TIER): the --quick sweep.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include <string>
 
 #include "tests/support/csv_rows.hpp"
+#include "tests/support/run_command.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -24,22 +23,8 @@ using rwmi_testing::CsvRow;
 
 const char* const kLbmCases = "lbm_taylor_green,lbm_poiseuille,lbm_cavity";
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result rwmi(const std::string& arguments) {
-  const std::string command = "'" RWMI_BINARY "' " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+rwmi_testing::CommandResult rwmi(const std::string& arguments) {
+  return rwmi_testing::run_command("'" RWMI_BINARY "' " + arguments);
 }
 
 // The rows of pareto.csv by "case/setting".
@@ -68,8 +53,8 @@ std::string first_line(const fs::path& file) {
 
 fs::path run_study(const std::string& sweep_flag, const std::string& name) {
   const fs::path out = rwmi_testing::unique_temp_dir(name);
-  const Result r = rwmi("study pareto " + sweep_flag + " --cases " + kLbmCases + " --out '" +
-                        out.string() + "'");
+  const auto r = rwmi("study pareto " + sweep_flag + " --cases " + kLbmCases + " --out '" +
+                      out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(first_line(out / "pareto.csv").rfind("case,setting,wall_time_s,error,reference,", 0),
             0u);
@@ -127,8 +112,8 @@ TEST(ParetoStudy, TinyLbmSweepCarriesThePhysics) {
 }
 
 TEST(ParetoStudy, UnknownCaseIsAnInputError) {
-  const Result r = rwmi("study pareto --tiny --cases lbm_taylor_green,no_such_case --out " +
-                        rwmi_testing::unique_temp_dir("rwmi_pareto_bad").string());
+  const auto r = rwmi("study pareto --tiny --cases lbm_taylor_green,no_such_case --out " +
+                      rwmi_testing::unique_temp_dir("rwmi_pareto_bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--cases"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no_such_case"), std::string::npos) << r.output;
