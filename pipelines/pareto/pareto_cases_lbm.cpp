@@ -160,7 +160,7 @@ std::vector<Setting> cavity_settings(Sweep sweep) {
   switch (sweep) {
     case Sweep::kTiny:
       return product({{"Re", {"100"}},
-                      {"n", {"32", "64"}},
+                      {"n", {"32", "48"}},
                       {"precision", {"double"}},
                       {"collision", {"trt"}}});
     case Sweep::kQuick:

@@ -106,9 +106,10 @@ TEST(ParetoStudy, TinyLbmSweepCarriesThePhysics) {
   EXPECT_NEAR(error_of(rows, tg + "n=8 float bgk tau=1"), tg8, 0.01 * tg8);
   const double p8 = error_of(rows, p + "H=8 double bgk tau=0.8");
   EXPECT_NEAR(error_of(rows, p + "H=8 float bgk tau=0.8"), p8, 0.01 * p8);
-  // The cavity's finest tiny setting against Ghia et al.: within the cavity validation's
-  // 0.02 U (test_cavity.cpp: Ghia's own ~1e-3 plus O(dx^2, Ma^2) of the 64^2 lattice).
-  EXPECT_LT(error_of(rows, "lbm_cavity/Re=100 n=64 double trt"), 0.02);
+  // The cavity's finest tiny setting (48^2) against Ghia et al.: within the cavity validation's
+  // 0.02 U (test_cavity.cpp: Ghia's own ~1e-3 plus O(dx^2, Ma^2) of the lattice; the quick
+  // sweep measures 0.4-0.9 % from 32^2 to 128^2).
+  EXPECT_LT(error_of(rows, "lbm_cavity/Re=100 n=48 double trt"), 0.02);
 }
 
 TEST(ParetoStudy, UnknownCaseIsAnInputError) {
