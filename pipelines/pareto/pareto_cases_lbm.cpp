@@ -10,6 +10,7 @@
 
 #include "pipelines/pareto/lbm_reference_cases.hpp"
 #include "pipelines/pareto/pareto_case.hpp"
+#include "pipelines/pareto/pareto_setting_grid.hpp"
 
 namespace rwmi::pareto {
 namespace {
@@ -17,49 +18,14 @@ namespace {
 using lbm::Collision;
 using lbm::Precision;
 
-// One swept parameter and its values, in label order.
-struct Axis {
-  std::string name;
-  std::vector<std::string> values;
-};
-
-// Every combination of the axes' values (the first axis varies slowest), labelled
-// "n=32 double bgk tau=0.8": the precision and the operator are shown by value only.
-std::vector<Setting> product(const std::vector<Axis>& axes) {
-  std::vector<Setting> settings(1);
-  for (const Axis& axis : axes) {
-    std::vector<Setting> next;
-    for (const Setting& s : settings)
-      for (const std::string& v : axis.values) {
-        Setting t = s;
-        const bool bare = axis.name == "precision" || axis.name == "collision";
-        t.label += (t.label.empty() ? "" : " ") + (bare ? v : axis.name + "=" + v);
-        t.values.emplace_back(axis.name, v);
-        next.push_back(t);
-      }
-    settings = next;
-  }
-  return settings;
-}
-
-std::vector<Setting> concat(std::vector<Setting> a, const std::vector<Setting>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-const std::string& value(const Setting& s, const std::string& name) {
-  for (const auto& [key, v] : s.values)
-    if (key == name) return v;
-  throw std::invalid_argument("setting \"" + s.label + "\" has no " + name);
-}
 double number(const Setting& s, const std::string& name) {
-  return std::stod(value(s, name));
+  return setting_number(s, name);
 }
 Collision collision(const Setting& s) {
-  return lbm::parse_collision("collision", value(s, "collision"));
+  return lbm::parse_collision("collision", setting_text(s, "collision"));
 }
 Precision precision(const Setting& s) {
-  return lbm::parse_precision("precision", value(s, "precision"));
+  return lbm::parse_precision("precision", setting_text(s, "precision"));
 }
 
 const std::vector<std::string> kPrecisions = {"double", "float"};
@@ -76,23 +42,24 @@ std::string fixed(double v, const char* format) {
 std::vector<Setting> taylor_green_settings(Sweep sweep) {
   switch (sweep) {
     case Sweep::kTiny:
-      return concat(
-          product({{"n", {"8", "16", "32"}},
-                   {"precision", {"double"}},
-                   {"collision", {"bgk"}},
-                   {"tau", {"1"}}}),
-          product(
-              {{"n", {"8"}}, {"precision", {"float"}}, {"collision", {"bgk"}}, {"tau", {"1"}}}));
+      return concat(setting_grid({{"n", {"8", "16", "32"}},
+                                  {"precision", {"double"}, true},
+                                  {"collision", {"bgk"}, true},
+                                  {"tau", {"1"}}}),
+                    setting_grid({{"n", {"8"}},
+                                  {"precision", {"float"}, true},
+                                  {"collision", {"bgk"}, true},
+                                  {"tau", {"1"}}}));
     case Sweep::kQuick:
-      return product({{"n", {"8", "16", "32", "64"}},
-                      {"precision", kPrecisions},
-                      {"collision", kOperators},
-                      {"tau", {"0.6", "0.8", "1"}}});
+      return setting_grid({{"n", {"8", "16", "32", "64"}},
+                           {"precision", kPrecisions, true},
+                           {"collision", kOperators, true},
+                           {"tau", {"0.6", "0.8", "1"}}});
     default:
-      return product({{"n", {"8", "16", "32", "64", "128"}},
-                      {"precision", kPrecisions},
-                      {"collision", kOperators},
-                      {"tau", {"0.51", "0.6", "0.8", "1", "1.5"}}});
+      return setting_grid({{"n", {"8", "16", "32", "64", "128"}},
+                           {"precision", kPrecisions, true},
+                           {"collision", kOperators, true},
+                           {"tau", {"0.51", "0.6", "0.8", "1", "1.5"}}});
   }
 }
 
@@ -117,23 +84,24 @@ constexpr double kPoiseuilleCentreVelocity = 0.01;  // u_max, lattice units (Mac
 std::vector<Setting> poiseuille_settings(Sweep sweep) {
   switch (sweep) {
     case Sweep::kTiny:
-      return concat(
-          product({{"H", {"4", "8", "16"}},
-                   {"precision", {"double"}},
-                   {"collision", {"bgk"}},
-                   {"tau", {"0.8"}}}),
-          product(
-              {{"H", {"8"}}, {"precision", {"float"}}, {"collision", {"bgk"}}, {"tau", {"0.8"}}}));
+      return concat(setting_grid({{"H", {"4", "8", "16"}},
+                                  {"precision", {"double"}, true},
+                                  {"collision", {"bgk"}, true},
+                                  {"tau", {"0.8"}}}),
+                    setting_grid({{"H", {"8"}},
+                                  {"precision", {"float"}, true},
+                                  {"collision", {"bgk"}, true},
+                                  {"tau", {"0.8"}}}));
     case Sweep::kQuick:
-      return product({{"H", {"4", "8", "16", "32"}},
-                      {"precision", kPrecisions},
-                      {"collision", kOperators},
-                      {"tau", {"0.6", "0.8", "1", "2"}}});
+      return setting_grid({{"H", {"4", "8", "16", "32"}},
+                           {"precision", kPrecisions, true},
+                           {"collision", kOperators, true},
+                           {"tau", {"0.6", "0.8", "1", "2"}}});
     default:
-      return product({{"H", {"4", "8", "16", "32", "64"}},
-                      {"precision", kPrecisions},
-                      {"collision", kOperators},
-                      {"tau", {"0.51", "0.6", "0.8", "1", "2"}}});
+      return setting_grid({{"H", {"4", "8", "16", "32", "64"}},
+                           {"precision", kPrecisions, true},
+                           {"collision", kOperators, true},
+                           {"tau", {"0.51", "0.6", "0.8", "1", "2"}}});
   }
 }
 
@@ -159,24 +127,24 @@ Outcome run_poiseuille(const Setting& s, int) {
 std::vector<Setting> cavity_settings(Sweep sweep) {
   switch (sweep) {
     case Sweep::kTiny:
-      return product({{"Re", {"100"}},
-                      {"n", {"32", "48"}},
-                      {"precision", {"double"}},
-                      {"collision", {"trt"}}});
+      return setting_grid({{"Re", {"100"}},
+                           {"n", {"32", "48"}},
+                           {"precision", {"double"}, true},
+                           {"collision", {"trt"}, true}});
     case Sweep::kQuick:
-      return concat(product({{"Re", {"100"}},
-                             {"n", {"32", "64"}},
-                             {"precision", kPrecisions},
-                             {"collision", kOperators}}),
-                    product({{"Re", {"100"}},
-                             {"n", {"128"}},
-                             {"precision", kPrecisions},
-                             {"collision", {"trt"}}}));
+      return concat(setting_grid({{"Re", {"100"}},
+                                  {"n", {"32", "64"}},
+                                  {"precision", kPrecisions, true},
+                                  {"collision", kOperators, true}}),
+                    setting_grid({{"Re", {"100"}},
+                                  {"n", {"128"}},
+                                  {"precision", kPrecisions, true},
+                                  {"collision", {"trt"}, true}}));
     default:
-      return product({{"Re", {"100", "400", "1000"}},
-                      {"n", {"32", "64", "128", "256"}},
-                      {"precision", kPrecisions},
-                      {"collision", kOperators}});
+      return setting_grid({{"Re", {"100", "400", "1000"}},
+                           {"n", {"32", "64", "128", "256"}},
+                           {"precision", kPrecisions, true},
+                           {"collision", kOperators, true}});
   }
 }
 

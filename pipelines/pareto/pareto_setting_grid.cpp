@@ -10,15 +10,20 @@ std::vector<Setting> setting_grid(const std::vector<Axis>& axes) {
   for (const Axis& axis : axes) {
     std::vector<Setting> next;
     for (const Setting& s : out)
-      for (const std::string& v : axis.second) {
+      for (const std::string& v : axis.values) {
         Setting t = s;
-        t.label += (t.label.empty() ? "" : " ") + axis.first + "=" + v;
-        t.values.emplace_back(axis.first, v);
+        t.label += (t.label.empty() ? "" : " ") + (axis.value_only ? v : axis.name + "=" + v);
+        t.values.emplace_back(axis.name, v);
         next.push_back(std::move(t));
       }
     out = std::move(next);
   }
   return out;
+}
+
+std::vector<Setting> concat(std::vector<Setting> a, const std::vector<Setting>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
 const std::string& setting_text(const Setting& s, const std::string& key) {

@@ -9,11 +9,18 @@
 
 namespace rwmi::pareto {
 
-// One swept parameter: its name and the values it takes (as the label shows them).
-using Axis = std::pair<std::string, std::vector<std::string>>;
+// One swept parameter: its name and the values it takes (as the label shows them). A
+// value-only axis shows just the value in the label ("double", "bgk").
+struct Axis {
+  std::string name;
+  std::vector<std::string> values;
+  bool value_only = false;
+};
 
-// Every combination of the axes' values, the first axis slowest; label "n=32 dt=1e-4".
+// Every combination of the axes' values, the first axis slowest; label "n=32 double dt=1e-4".
 std::vector<Setting> setting_grid(const std::vector<Axis>& axes);
+// a followed by b: a sweep made of several grids.
+std::vector<Setting> concat(std::vector<Setting> a, const std::vector<Setting>& b);
 
 // The value of `key` in the setting; throws std::invalid_argument when it has none.
 const std::string& setting_text(const Setting& s, const std::string& key);
