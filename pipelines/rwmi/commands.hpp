@@ -34,5 +34,7 @@ void run_reporting_errors(CommandStatus& status, Body&& body) {
 }
 
 void register_commands(CLI::App& app, CommandStatus& status);
+// `rwmi study stability` (study_stability.cpp), a subcommand of `rwmi study`.
+void register_study_stability(CLI::App& study, CommandStatus& status);
 
 }  // namespace rwmi

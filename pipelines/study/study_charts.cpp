@@ -57,7 +57,8 @@ struct HeatmapLayout {
   int width = 860, height = 760;
   int left = 200, top = 70, bottom = 170, bar = 110;
   int cell = 0;
-  std::size_t n = 0;
+  std::size_t rows = 0, columns = 0;
+  HeatmapRange range;
   int x0() const { return left; }
   int y_top() const { return height - top; }  // VTK images grow upwards
 };
@@ -74,9 +75,14 @@ void fill_rect(vtkImageData* image, int x0, int y0, int x1, int y1, const Rgb& c
         p[3 * (std::size_t(y) * dims[0] + x) + k] = static_cast<unsigned char>(255.0 * c[k] + 0.5);
 }
 
-Rgb cell_colour(double v) {
+// v's place in the range, 0 (low) to 1 (high).
+double range_fraction(double v, const HeatmapRange& r) {
+  return std::clamp((v - r.low) / (r.high - r.low), 0.0, 1.0);
+}
+
+Rgb cell_colour(double v, const HeatmapRange& r) {
   if (!std::isfinite(v)) return {0.75, 0.75, 0.75};
-  return vis::colormap_color(Colormap::kCoolWarm, 0.5 * (std::clamp(v, -1.0, 1.0) + 1.0));
+  return vis::colormap_color(Colormap::kCoolWarm, range_fraction(v, r));
 }
 
 vtkSmartPointer<vtkImageData> heatmap_pixels(const HeatmapLayout& l,
@@ -85,15 +91,15 @@ vtkSmartPointer<vtkImageData> heatmap_pixels(const HeatmapLayout& l,
   image->SetDimensions(l.width, l.height, 1);
   image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
   fill_rect(image, 0, 0, l.width, l.height, {1, 1, 1});
-  for (std::size_t i = 0; i < l.n; ++i)
-    for (std::size_t j = 0; j < l.n; ++j) {
+  for (std::size_t i = 0; i < l.rows; ++i)
+    for (std::size_t j = 0; j < l.columns; ++j) {
       const int x = l.x0() + int(j) * l.cell, y = l.y_top() - int(i + 1) * l.cell;
-      fill_rect(image, x + 1, y + 1, x + l.cell - 1, y + l.cell - 1, cell_colour(m[i][j]));
+      fill_rect(image, x + 1, y + 1, x + l.cell - 1, y + l.cell - 1, cell_colour(m[i][j], l.range));
     }
-  const int bx = l.x0() + int(l.n) * l.cell + 30, span = int(l.n) * l.cell;
-  for (int y = 0; y < span; ++y)  // colour bar from -1 (bottom) to 1 (top)
+  const int bx = l.x0() + int(l.columns) * l.cell + 30, span = int(l.rows) * l.cell;
+  for (int y = 0; y < span; ++y)  // colour bar from range.low (bottom) to range.high (top)
     fill_rect(image, bx, l.y_top() - span + y, bx + 24, l.y_top() - span + y + 1,
-              cell_colour(2.0 * (y + 0.5) / span - 1.0));
+              cell_colour(l.range.low + (l.range.high - l.range.low) * (y + 0.5) / span, l.range));
   return image;
 }
 
@@ -115,28 +121,33 @@ void add_text(vtkRenderer* r, std::vector<vtkSmartPointer<vtkTextActor>>& keep,
 
 void add_labels(vtkRenderer* r, std::vector<vtkSmartPointer<vtkTextActor>>& keep,
                 const HeatmapLayout& l, const std::string& title,
-                const std::vector<std::string>& labels, const std::vector<std::vector<double>>& m) {
+                const std::vector<std::string>& row_labels,
+                const std::vector<std::string>& column_labels,
+                const std::vector<std::vector<double>>& m) {
   add_text(r, keep, title, l.width / 2, l.height - l.top / 2, 22, VTK_TEXT_CENTERED);
-  for (std::size_t i = 0; i < l.n; ++i) {
+  for (std::size_t j = 0; j < l.columns; ++j) {
+    const int xc = l.x0() + int(j) * l.cell + l.cell / 2;
+    add_text(r, keep, column_labels[j], xc + 6, l.y_top() - int(l.rows) * l.cell - 12, 17,
+             VTK_TEXT_RIGHT, 45.0);
+  }
+  for (std::size_t i = 0; i < l.rows; ++i) {
     const int yc = l.y_top() - int(i) * l.cell - l.cell / 2;
-    add_text(r, keep, labels[i], l.x0() - 10, yc, 17, VTK_TEXT_RIGHT);
-    const int xc = l.x0() + int(i) * l.cell + l.cell / 2;
-    add_text(r, keep, labels[i], xc + 6, l.y_top() - int(l.n) * l.cell - 12, 17, VTK_TEXT_RIGHT,
-             45.0);
-    for (std::size_t j = 0; j < l.n; ++j) {
+    add_text(r, keep, row_labels[i], l.x0() - 10, yc, 17, VTK_TEXT_RIGHT);
+    for (std::size_t j = 0; j < l.columns; ++j) {
       char value[32];
-      std::snprintf(value, sizeof value, std::isfinite(m[i][j]) ? "%.2f" : "n/a", m[i][j]);
-      const bool dark = std::isfinite(m[i][j]) && std::abs(m[i][j]) > 0.6;
+      std::snprintf(value, sizeof value, std::isfinite(m[i][j]) ? l.range.format : "n/a", m[i][j]);
+      const bool dark =
+          std::isfinite(m[i][j]) && std::abs(2.0 * range_fraction(m[i][j], l.range) - 1.0) > 0.6;
       add_text(r, keep, value, l.x0() + int(j) * l.cell + l.cell / 2, yc, 16, VTK_TEXT_CENTERED,
                0.0, dark ? Rgb{1, 1, 1} : Rgb{0, 0, 0});
     }
   }
-  const int bx = l.x0() + int(l.n) * l.cell + 30, span = int(l.n) * l.cell;
-  for (double v : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
-    char tick[16];
-    std::snprintf(tick, sizeof tick, "%.1f", v);
-    add_text(r, keep, tick, bx + 30, l.y_top() - span + int((v + 1.0) * 0.5 * span), 15,
-             VTK_TEXT_LEFT);
+  const int bx = l.x0() + int(l.columns) * l.cell + 30, span = int(l.rows) * l.cell;
+  for (int k = 0; k <= 4; ++k) {
+    const double v = l.range.low + 0.25 * k * (l.range.high - l.range.low);
+    char tick[32];
+    std::snprintf(tick, sizeof tick, l.range.tick_format, v);
+    add_text(r, keep, tick, bx + 30, l.y_top() - span + int(0.25 * k * span), 15, VTK_TEXT_LEFT);
   }
 }
 
@@ -145,11 +156,20 @@ void add_labels(vtkRenderer* r, std::vector<vtkSmartPointer<vtkTextActor>>& keep
 void write_heatmap(const std::filesystem::path& png, const std::string& title,
                    const std::vector<std::string>& labels,
                    const std::vector<std::vector<double>>& matrix) {
+  write_heatmap(png, title, labels, labels, matrix, HeatmapRange{});
+}
+
+void write_heatmap(const std::filesystem::path& png, const std::string& title,
+                   const std::vector<std::string>& row_labels,
+                   const std::vector<std::string>& column_labels,
+                   const std::vector<std::vector<double>>& matrix, const HeatmapRange& range) {
   HeatmapLayout l;
-  l.n = labels.size();
-  if (l.n == 0) return;
-  l.cell =
-      std::min((l.width - l.left - l.bar) / int(l.n), (l.height - l.top - l.bottom) / int(l.n));
+  l.rows = row_labels.size();
+  l.columns = column_labels.size();
+  l.range = range;
+  if (l.rows == 0 || l.columns == 0) return;
+  l.cell = std::min((l.width - l.left - l.bar) / int(l.columns),
+                    (l.height - l.top - l.bottom) / int(l.rows));
   vis::OffscreenWindow window(l.width, l.height);
   // Two render-window layers: the cells (0) and, drawn over them, the text (1).
   vtkNew<vtkRenderer> renderer, text;
@@ -166,7 +186,7 @@ void write_heatmap(const std::filesystem::path& png, const std::string& title,
   pixels->SetMapper(mapper);
   renderer->AddActor2D(pixels);
   std::vector<vtkSmartPointer<vtkTextActor>> keep;
-  add_labels(text, keep, l, title, labels, matrix);
+  add_labels(text, keep, l, title, row_labels, column_labels, matrix);
   vis::write_png(window.render_rgb(), png.string());
 }
 

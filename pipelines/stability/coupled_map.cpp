@@ -1,0 +1,160 @@
+#include "pipelines/stability/coupled_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pipelines/study/study_charts.hpp"
+#include "solver/io/atomic_file.hpp"
+
+namespace rwmi::stability {
+namespace {
+
+using coupling::BounceBack;
+using lbm::Collision;
+
+std::string number(const char* format, double x) {
+  char text[48];
+  std::snprintf(text, sizeof text, format, x);
+  return text;
+}
+
+// "0.5006", "0.51", "1": tau without trailing zeros.
+std::string tau_label(double tau) {
+  return number("%.4g", tau);
+}
+
+const StabilityEntry* find(const std::vector<StabilityEntry>& map, double tau, Collision c,
+                           BounceBack rule) {
+  for (const StabilityEntry& e : map)
+    if (e.c.tau == tau && e.c.collision == c && e.c.rule == rule) return &e;
+  return nullptr;
+}
+
+// The distinct values of one field of the map's cases, in first-seen order.
+template <class T, class Field>
+std::vector<T> distinct(const std::vector<StabilityEntry>& map, Field field) {
+  std::vector<T> out;
+  for (const StabilityEntry& e : map)
+    if (std::find(out.begin(), out.end(), field(e.c)) == out.end()) out.push_back(field(e.c));
+  return out;
+}
+
+std::vector<double> taus_of(const std::vector<StabilityEntry>& map) {
+  return distinct<double>(map, [](const DrivenSphereCase& c) { return c.tau; });
+}
+std::vector<Collision> collisions_of(const std::vector<StabilityEntry>& map) {
+  return distinct<Collision>(map, [](const DrivenSphereCase& c) { return c.collision; });
+}
+std::vector<BounceBack> rules_of(const std::vector<StabilityEntry>& map) {
+  return distinct<BounceBack>(map, [](const DrivenSphereCase& c) { return c.rule; });
+}
+
+// The cell text of the Markdown table: "0.12 (Re 3.0e+03)", "< 0.005", ">= 0.3".
+std::string table_cell(const StabilityEntry& e, const DrivenSphereSettings& s) {
+  if (e.max_stable_u <= 0.0) return "< " + number("%.3g", s.u_low);
+  const std::string u = number("%.3g", e.max_stable_u);
+  const std::string re = number("%.3g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau));
+  return (e.note.empty() ? "" : ">= ") + u + " (Re " + re + ")";
+}
+
+}  // namespace
+
+CoupledMapOptions coupled_map_options(bool quick) {
+  CoupledMapOptions o;
+  o.collisions = {Collision::kBgk, Collision::kTrt, Collision::kRegularized};
+  o.rules = {BounceBack::kLinear, BounceBack::kVelocityInterpolated, BounceBack::kHalfway};
+  if (quick) {
+    o.taus = {0.5006, 0.51, 0.6, 1.0};
+    o.settings.resolution = 0.25;
+    o.settings.distance = 10.0;
+    o.settings.min_steps = 1000;
+  } else {
+    o.taus = {0.5006, 0.501, 0.505, 0.51, 0.55, 0.6, 0.8, 1.0};
+  }
+  return o;
+}
+
+std::vector<StabilityEntry> run_coupled_map(
+    const CoupledMapOptions& options, const std::function<void(const StabilityEntry&)>& progress) {
+  std::vector<StabilityEntry> map;
+  for (double tau : options.taus)
+    for (Collision c : options.collisions)
+      for (BounceBack rule : options.rules) {
+        map.push_back(largest_stable_velocity({c, rule, tau}, options.settings));
+        if (progress) progress(map.back());
+      }
+  return map;
+}
+
+void write_coupled_csv(const std::filesystem::path& path, const std::vector<StabilityEntry>& map,
+                       const DrivenSphereSettings& s) {
+  std::ostringstream out;
+  out << kCoupledHeader << '\n';
+  for (const StabilityEntry& e : map)
+    out << tau_label(e.c.tau) << ',' << lbm::to_string(e.c.collision) << ','
+        << coupling::bounce_back_name(e.c.rule) << ',' << number("%.4g", e.max_stable_u) << ','
+        << number("%.4g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau)) << ','
+        << number("%.4g", e.first_unstable_u) << ',' << number("%.4g", e.drag_ratio) << ','
+        << e.runs << ',' << number("%.3g", e.wall_s) << ',' << s.radius << ',' << s.distance << ','
+        << s.min_steps << ',' << e.note << ',' << e.failure << '\n';
+  io::write_text_atomically(path, out.str());
+}
+
+void write_coupled_table(const std::filesystem::path& path, const std::vector<StabilityEntry>& map,
+                         const DrivenSphereSettings& s, const std::string& command) {
+  std::ostringstream out;
+  out << "Largest stable lattice velocity u = U dt/dx (particle Re = 2 R u / nu) of a sphere of "
+         "radius "
+      << s.radius << " dx driven through fluid at rest in a periodic 6R x 4R x 4R box over "
+      << s.distance << " cells (at least " << s.min_steps << " steps); bisection in log u over ["
+      << s.u_low << ", " << s.u_high << "] to " << 100 * s.resolution << " %. Produced by `"
+      << command << "`.\n\n| tau | bounce-back |";
+  const std::vector<Collision> collisions = collisions_of(map);
+  for (Collision c : collisions) out << ' ' << lbm::to_string(c) << " |";
+  out << "\n|---|---|";
+  for (std::size_t k = 0; k < collisions.size(); ++k) out << "---|";
+  out << '\n';
+  for (double tau : taus_of(map))
+    for (BounceBack rule : rules_of(map)) {
+      out << "| " << tau_label(tau) << " | " << coupling::bounce_back_name(rule) << " |";
+      for (Collision c : collisions) {
+        const StabilityEntry* e = find(map, tau, c, rule);
+        out << ' ' << (e ? table_cell(*e, s) : std::string("-")) << " |";
+      }
+      out << '\n';
+    }
+  io::write_text_atomically(path, out.str());
+}
+
+std::vector<std::filesystem::path> write_coupled_heatmaps(const std::filesystem::path& dir,
+                                                          const std::vector<StabilityEntry>& map) {
+  std::vector<std::string> rows, columns;
+  for (double tau : taus_of(map)) rows.push_back("tau " + tau_label(tau));
+  const std::vector<Collision> collisions = collisions_of(map);
+  for (Collision c : collisions) columns.push_back(lbm::to_string(c));
+  double top = 0.0;
+  for (const StabilityEntry& e : map) top = std::max(top, e.max_stable_u);
+  study::HeatmapRange range{0.0, top > 0.0 ? top : 1.0, "%.3f", "%.2f"};
+  std::vector<std::filesystem::path> written;
+  for (BounceBack rule : rules_of(map)) {
+    std::vector<std::vector<double>> values;
+    for (double tau : taus_of(map)) {
+      values.emplace_back();
+      for (Collision c : collisions) {
+        const StabilityEntry* e = find(map, tau, c, rule);
+        values.back().push_back(e ? e->max_stable_u : NAN);
+      }
+    }
+    const std::string name = coupling::bounce_back_name(rule);
+    written.push_back(dir / ("stability_coupled_" + name + ".png"));
+    study::write_heatmap(written.back(),
+                         "Largest stable lattice velocity, driven sphere, " + name + " rule", rows,
+                         columns, values, range);
+  }
+  return written;
+}
+
+}  // namespace rwmi::stability
