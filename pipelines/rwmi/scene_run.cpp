@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "solver/common/error.hpp"
+#include "solver/common/log.hpp"
 #include "solver/common/temporary_name.hpp"
+#include "solver/scene/body_velocity_estimate.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "vis/snapshot_observer.hpp"
 
@@ -37,6 +39,9 @@ void prepare_output_dir(const std::filesystem::path& dir) {
 std::filesystem::path prepare_run(const scene::Scene& scene, const scene::RunOptions& options) {
   const std::filesystem::path dir = scene::run_output_dir(scene, options);
   scene::check_memory_fits(scene::make_plan(scene));  // before the folder is created
+  // The bodies' speed against the coupled stability map: refused (exit 2) above it.
+  for (const std::string& line : scene::check_body_speeds(scene))
+    line.rfind("warning: ", 0) == 0 ? log_warning(line.substr(9)) : log_info(line);
   prepare_output_dir(dir);
   return dir;
 }

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "solver/common/error.hpp"
+#include "solver/coupling/coupled_stability.hpp"
 #include "solver/lbm/lbm_config.hpp"
 
 namespace rwmi::scene {
@@ -55,18 +56,32 @@ std::string brief(double x) {
   return text;
 }
 
-// Names numerics.collision: the operator with the highest stable velocity at tau, or that the
-// scene already uses it.
-std::string collision_advice(lbm::Collision current, double tau) {
-  lbm::Collision best = current;
+// The operator and bounce-back rule with the highest coupled limit at tau, as advice naming
+// numerics.collision / numerics.bounce_back, or that the scene already uses the best pair.
+std::string operator_advice(lbm::Collision collision, coupling::BounceBack rule, double tau) {
+  lbm::Collision best_c = collision;
+  coupling::BounceBack best_r = rule;
+  double best = coupling::stable_body_lattice_velocity(collision, rule, tau);
   for (lbm::Collision c :
        {lbm::Collision::kBgk, lbm::Collision::kTrt, lbm::Collision::kRegularized})
-    if (lbm::stable_lattice_velocity(c, tau) > lbm::stable_lattice_velocity(best, tau)) best = c;
-  if (best == current)
-    return " (numerics.collision = \"" + lbm::to_string(current) +
-           "\" is already the most stable operator at this tau)";
-  return ", or numerics.collision = \"" + lbm::to_string(best) + "\" (stable to " +
-         brief(lbm::stable_lattice_velocity(best, tau)) + ")";
+    for (coupling::BounceBack r :
+         {coupling::BounceBack::kLinear, coupling::BounceBack::kVelocityInterpolated,
+          coupling::BounceBack::kHalfway})
+      if (coupling::stable_body_lattice_velocity(c, r, tau) > best) {
+        best = coupling::stable_body_lattice_velocity(c, r, tau);
+        best_c = c;
+        best_r = r;
+      }
+  if (best_c == collision && best_r == rule)
+    return " (numerics.collision = \"" + lbm::to_string(collision) +
+           "\" with numerics.bounce_back = \"" + coupling::bounce_back_name(rule) +
+           "\" is already the most stable pair at this tau)";
+  std::string advice = ", or ";
+  if (best_c != collision) advice += "numerics.collision = \"" + lbm::to_string(best_c) + "\"";
+  if (best_c != collision && best_r != rule) advice += " with ";
+  if (best_r != rule)
+    advice += "numerics.bounce_back = \"" + std::string(coupling::bounce_back_name(best_r)) + "\"";
+  return advice + " (stable to " + brief(best) + ")";
 }
 
 // The free-body estimate of one shape and material.
@@ -97,7 +112,8 @@ BodySpeedReport estimate_body_speeds(const Scene& scene) {
   if (scene.fluid.model != FlowModel::kLbm || !scene.bodies.enabled) return report;
   const lbm::LbmConfig& c = scene.fluid.lbm;
   report.tau = c.tau();
-  report.stable_limit = lbm::stable_lattice_velocity(c.collision, report.tau);
+  report.stable_limit =
+      coupling::stable_body_lattice_velocity(c.collision, scene.bodies.bounce_back, report.tau);
   std::map<std::pair<int, int>, bool> seen;
   for (std::size_t i = 0; i < scene.bodies.initial.size(); ++i) {
     const BodyConfig& b = scene.bodies.initial[i];
@@ -123,10 +139,13 @@ std::vector<std::string> check_body_speeds(const Scene& scene) {
   const BodySpeedEstimate* top = r.largest();
   if (!top) return lines;
   const lbm::Collision collision = scene.fluid.lbm.collision;
-  const std::string limit = "lattice velocity " + brief(r.stable_limit) + " of " +
-                            lbm::to_string(collision) + " at tau = " + brief(r.tau);
+  const coupling::BounceBack rule = scene.bodies.bounce_back;
+  const std::string limit =
+      "lattice velocity " + brief(r.stable_limit) + " of " + lbm::to_string(collision) + " with " +
+      coupling::bounce_back_name(rule) + " bounce-back at tau = " + brief(r.tau) +
+      " (coupled stability map, docs/stability.md)";
   const std::string remedy = "a smaller numerics.dt (u scales with dt/dx) or a larger domain.dx" +
-                             collision_advice(collision, r.tau);
+                             operator_advice(collision, rule, r.tau);
   if (top->lattice > r.stable_limit)
     throw InputError("numerics.dt", format_number(scene.numerics.dt),
                      "a step for which the bodies' peak lattice velocity U dt/dx stays below the "
@@ -136,9 +155,10 @@ std::vector<std::string> check_body_speeds(const Scene& scene) {
   for (const BodySpeedEstimate& e : r.estimates)
     lines.push_back("body speed: " + e.what + ": " + brief(e.speed) + " m/s = " + brief(e.lattice) +
                     " dx/dt (stable " + limit + ")");
-  if (top->lattice > 0.7 * r.stable_limit)
+  if (top->lattice > kBodySpeedWarning * r.stable_limit)
     lines.push_back("warning: the bodies' estimated peak lattice velocity " + brief(top->lattice) +
-                    " is within 30% of the stable " + limit + "; consider " + remedy);
+                    " is above " + brief(100 * kBodySpeedWarning) + "% of the stable " + limit +
+                    "; consider " + remedy);
   return lines;
 }
 

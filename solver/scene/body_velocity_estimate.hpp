@@ -1,8 +1,9 @@
 #pragma once
 // Pre-run estimate of the bodies' peak velocity in a scene with fluid.model = "lbm" and
-// particles (issue 11, "Stability"), for `rwmi check`: the coupled run stays stable only while
-// the bodies' lattice velocity u = U dt/dx is below the operator's stable limit at the scene's
-// tau (lbm::stable_lattice_velocity).
+// particles (issue 11, "Stability"), for `rwmi check` and `rwmi run`: the coupled run stays
+// stable only while the bodies' lattice velocity u = U dt/dx is below the limit that the coupled
+// stability map measured for the scene's operator, bounce-back rule and tau
+// (coupling::stable_body_lattice_velocity, issue 15; docs/stability.md).
 //
 // Per free body (each shape and material once):
 //  - terminal settling velocity of the volume-equivalent sphere (diameter d): the apparent
@@ -41,7 +42,8 @@ struct BodySpeedEstimate {
 
 struct BodySpeedReport {
   std::vector<BodySpeedEstimate> estimates;  // empty unless lbm with particles
-  double stable_limit = 0.0;                 // lbm::stable_lattice_velocity(collision, tau)
+  // coupling::stable_body_lattice_velocity(collision, bounce_back, tau)
+  double stable_limit = 0.0;
   double tau = 0.0;
   // The largest estimate (null when there is none).
   const BodySpeedEstimate* largest() const;
@@ -49,8 +51,12 @@ struct BodySpeedReport {
 
 BodySpeedReport estimate_body_speeds(const Scene& scene);
 
+// Fraction of the stable limit above which check_body_speeds warns.
+inline constexpr double kBodySpeedWarning = 0.8;
+
 // Throws InputError("numerics.dt", ...) when the largest estimate exceeds the stable limit
-// (naming the estimate, the limit and the keys to change); returns the warnings (above 70 % of
+// (naming the estimate, the limit and the keys to change: numerics.dt, domain.dx,
+// numerics.collision, numerics.bounce_back); returns the warnings (above kBodySpeedWarning of
 // the limit) and the estimate lines otherwise.
 std::vector<std::string> check_body_speeds(const Scene& scene);
 

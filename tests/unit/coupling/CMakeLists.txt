@@ -8,3 +8,5 @@ rwmi_add_test(coupling_test_fluid_particle SOURCES test_fluid_particle.cpp
   DEPS rwmi::coupling LABELS unit)
 target_compile_definitions(coupling_test_fluid_particle PRIVATE
   RWMI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+rwmi_add_test(coupling_test_coupled_stability SOURCES test_coupled_stability.cpp
+  DEPS rwmi::coupling LABELS unit)

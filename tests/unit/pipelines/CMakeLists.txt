@@ -36,3 +36,13 @@ if(TARGET rwmi)
   target_include_directories(test_crash_safety PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(test_crash_safety rwmi)
 endif()
+# `rwmi check` against the coupled stability map, `rwmi study stability`'s input errors
+# (issue 15).
+if(TARGET rwmi)
+  rwmi_add_test(test_stability_cli SOURCES test_stability_cli.cpp
+    DEPS rwmi::coupling nlohmann_json::nlohmann_json LABELS unit)
+  target_compile_definitions(test_stability_cli PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
+    RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_stability_cli PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(test_stability_cli rwmi)
+endif()

@@ -1,7 +1,7 @@
 // The pre-run estimate of the bodies' peak velocity (rwmi check, issue 11): the terminal speed
 // against the Stokes law at Re << 1 and Newton's drag at large Re, the oscillation's peak
-// speed, and the scene-level check (refusal above the operator's stable lattice velocity, a
-// warning above 70 % of it).
+// speed, and the scene-level check (refusal above the coupled stability map's limit for the
+// scene's operator, bounce-back rule and tau, a warning above 80 % of it).
 #include <gtest/gtest.h>
 
 #include "scene_test_helpers.hpp"
@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "solver/common/error.hpp"
+#include "solver/coupling/coupled_stability.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/scene/body_velocity_estimate.hpp"
 #include "solver/scene/scene_parser.hpp"
@@ -95,8 +96,9 @@ TEST(BodySpeedCheck, FreeBodyUsesTheTerminalSpeedInLatticeUnits) {
   const double u = terminal_speed(1001.0, s.fluid.density, 1e-6, 9.81, 0.008);
   EXPECT_DOUBLE_EQ(r.estimates[0].speed, u);
   EXPECT_DOUBLE_EQ(r.estimates[0].lattice, u * 1e-3 / 1e-3);
-  EXPECT_DOUBLE_EQ(r.stable_limit,
-                   lbm::stable_lattice_velocity(lbm::Collision::kRegularized, s.fluid.lbm.tau()));
+  EXPECT_DOUBLE_EQ(r.stable_limit, coupling::stable_body_lattice_velocity(
+                                       lbm::Collision::kRegularized, coupling::BounceBack::kLinear,
+                                       s.fluid.lbm.tau()));
   // Without the lbm fluid there is nothing to estimate.
   json dry = lbm_particle_scene(1001.0);
   dry.erase("fluid");
@@ -121,7 +123,7 @@ TEST(BodySpeedCheck, HeavySphereIsRefusedNamingTheKeys) {
 }
 
 // A driven body at a chosen fraction of the stable limit: |v| + |omega| R_bound exactly.
-TEST(BodySpeedCheck, DrivenBodyWarnsAboveSeventyPercent) {
+TEST(BodySpeedCheck, DrivenBodyWarnsAboveEightyPercent) {
   json scene = lbm_particle_scene(1000.0);  // neutrally buoyant: the free estimate is 0
   const Scene probe = build_scene(scene, ".");
   const double limit = estimate_body_speeds(probe).stable_limit;
@@ -147,7 +149,8 @@ TEST(BodySpeedCheck, DrivenBodyWarnsAboveSeventyPercent) {
     return false;
   };
   EXPECT_FALSE(warned(check_body_speeds(slow)));
-  EXPECT_TRUE(warned(check_body_speeds(with_speed(0.8))));
+  EXPECT_FALSE(warned(check_body_speeds(with_speed(0.75))));
+  EXPECT_TRUE(warned(check_body_speeds(with_speed(0.85))));
   EXPECT_THROW(check_body_speeds(with_speed(1.2)), InputError);
 }
 

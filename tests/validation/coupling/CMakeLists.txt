@@ -36,3 +36,9 @@ foreach(tier quick full)
   gtest_discover_tests(${name} PROPERTIES LABELS ${tier} ENVIRONMENT OMP_WAIT_POLICY=passive
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The coupled stability table against its measurement (issue 15, pipelines/stability).
+if(TARGET rwmi_stability)
+  rwmi_add_test(coupling_validation_stability_table SOURCES test_coupled_stability_table.cpp
+    DEPS rwmi::stability LABELS quick)
+endif()
