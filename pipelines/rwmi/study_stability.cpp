@@ -29,6 +29,7 @@ struct StabilityArguments {
   std::string parts = "coupled";
   std::string out = "stability";
   std::vector<double> taus;  // coupled: replaces the tier's tau list
+  std::string from_csv;      // coupled: write the table and heat maps of this CSV, run nothing
   int threads = 0;
   bool no_charts = false;
 };
@@ -41,21 +42,27 @@ std::string coupled_command_line(const StabilityArguments& a) {
     for (std::size_t i = 0; i < a.taus.size(); ++i)
       line += (i ? "," : "") + format_number(a.taus[i]);
   }
+  if (!a.from_csv.empty()) line += " (rendered with --from-csv from a run of it)";
   return line;
 }
 
-int run_coupled_part(const StabilityArguments& a) {
-  stability::CoupledMapOptions options = stability::coupled_map_options(a.quick);
+// Runs the map (or reads it from --from-csv), writing the CSV after every entry.
+std::vector<stability::StabilityEntry> coupled_map(const StabilityArguments& a,
+                                                   stability::CoupledMapOptions& options) {
+  const fs::path csv = fs::path(a.out) / "stability_coupled.csv";
+  if (!a.from_csv.empty()) {
+    const auto map = stability::read_coupled_csv(a.from_csv, options.settings);
+    stability::write_coupled_csv(csv, map, options.settings);
+    return map;
+  }
   for (double tau : a.taus)
     if (!(tau > 0.5 && tau <= 2.0))
       throw InputError("--taus", format_number(tau), "relaxation times in (0.5, 2]");
   if (!a.taus.empty()) options.taus = a.taus;
-  const fs::path dir = a.out;
   std::vector<stability::StabilityEntry> done;
-  // The CSV is rewritten after every entry, so that a long map's finished part survives.
   const auto progress = [&](const stability::StabilityEntry& e) {
     done.push_back(e);
-    stability::write_coupled_csv(dir / "stability_coupled.csv", done, options.settings);
+    stability::write_coupled_csv(csv, done, options.settings);
     std::printf("coupled: tau %-6g %-11s %-7s u_max %-8.4g (Re %.3g) %d runs %.0f s%s%s\n", e.c.tau,
                 lbm::to_string(e.c.collision).c_str(), coupling::bounce_back_name(e.c.rule),
                 e.max_stable_u,
@@ -63,17 +70,23 @@ int run_coupled_part(const StabilityArguments& a) {
                 e.runs, e.wall_s, e.note.empty() ? "" : "; ", e.note.c_str());
     std::fflush(stdout);
   };
-  // Each of the map's lattices would repeat the LBM's advice on tau near 1/2: quiet while it runs.
+  // Each of the map's lattices would repeat the LBM's advice on tau near 1/2: quiet meanwhile.
   const LogLevel level = log_level();
   set_log_level(LogLevel::kQuiet);
-  std::vector<stability::StabilityEntry> map;
   try {
-    map = stability::run_coupled_map(options, progress);
+    stability::run_coupled_map(options, progress);
   } catch (...) {
     set_log_level(level);
     throw;
   }
   set_log_level(level);
+  return done;
+}
+
+int run_coupled_part(const StabilityArguments& a) {
+  stability::CoupledMapOptions options = stability::coupled_map_options(a.quick);
+  const std::vector<stability::StabilityEntry> map = coupled_map(a, options);
+  const fs::path dir = a.out;
   stability::write_coupled_table(dir / "stability.md", map, options.settings,
                                  coupled_command_line(a));
   if (!a.no_charts)
@@ -125,6 +138,9 @@ void register_study_stability(CLI::App& study, CommandStatus& status) {
   app->add_option("--out", args->out, "output folder (default: stability)");
   app->add_option("--taus", args->taus, "coupled: these relaxation times instead of the tier's")
       ->delimiter(',');
+  app->add_option("--from-csv", args->from_csv,
+                  "coupled: write the table and heat maps of this stability_coupled.csv (e.g. "
+                  "--taus runs joined) instead of measuring");
   app->add_option("--threads", args->threads, "OpenMP threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
   app->add_flag("--no-charts", args->no_charts, "skip the PNG heat maps");

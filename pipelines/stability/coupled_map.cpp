@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "pipelines/study/study_charts.hpp"
+#include "solver/common/error.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/csv_series.hpp"
 
 namespace rwmi::stability {
 namespace {
@@ -86,6 +89,78 @@ std::vector<StabilityEntry> run_coupled_map(
         map.push_back(largest_stable_velocity({c, rule, tau}, options.settings));
         if (progress) progress(map.back());
       }
+  return map;
+}
+
+namespace {
+
+// The row's cells by the header's column names.
+struct CsvRow {
+  const std::vector<std::string>& names;
+  std::vector<std::string> cells;
+  const std::filesystem::path& path;
+  std::size_t line;
+  const std::string& text(const std::string& name) const {
+    for (std::size_t k = 0; k < names.size() && k < cells.size(); ++k)
+      if (names[k] == name) return cells[k];
+    throw InputError(path.string() + " line " + std::to_string(line), name,
+                     "a row with every column of the header " + std::string(kCoupledHeader));
+  }
+  double number(const std::string& name) const {
+    const std::string& t = text(name);
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(v))
+      throw InputError(path.string() + " line " + std::to_string(line) + " column " + name, t,
+                       "a finite number");
+    return v;
+  }
+};
+
+Collision collision_named(const CsvRow& row) {
+  return lbm::parse_collision(row.path.string() + " column collision", row.text("collision"));
+}
+
+BounceBack rule_named(const CsvRow& row) {
+  const std::string& name = row.text("bounce_back");
+  for (BounceBack r :
+       {BounceBack::kLinear, BounceBack::kVelocityInterpolated, BounceBack::kHalfway})
+    if (name == coupling::bounce_back_name(r)) return r;
+  throw InputError(row.path.string() + " column bounce_back", name, "linear, ibb or halfway");
+}
+
+}  // namespace
+
+std::vector<StabilityEntry> read_coupled_csv(const std::filesystem::path& path,
+                                             DrivenSphereSettings& settings) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line))
+    throw InputError("--from-csv", path.string(), "a readable stability_coupled.csv");
+  const std::vector<std::string> names = io::split_csv_line(line);
+  std::vector<StabilityEntry> map;
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
+    if (line.empty() || line.rfind("tau,", 0) == 0) continue;  // joined files: repeated headers
+    const CsvRow row{names, io::split_csv_line(line), path, n};
+    StabilityEntry e;
+    e.c = {collision_named(row), rule_named(row), row.number("tau")};
+    e.max_stable_u = row.number("max_stable_u");
+    e.first_unstable_u = row.number("first_unstable_u");
+    e.drag_ratio = row.number("drag_ratio");
+    e.runs = static_cast<int>(row.number("runs"));
+    e.wall_s = row.number("wall_s");
+    e.note = row.text("note");
+    e.failure = row.text("failure");
+    if (map.empty()) {
+      settings.radius = row.number("radius");
+      settings.distance = row.number("distance");
+      settings.min_steps = static_cast<long>(row.number("min_steps"));
+      settings.u_low = row.number("u_low");
+      settings.u_high = row.number("u_high");
+      settings.resolution = row.number("resolution");
+    }
+    map.push_back(e);
+  }
   return map;
 }
 

@@ -4,7 +4,7 @@
 // files:
 //   stability_coupled.csv        tau,collision,bounce_back,max_stable_u,particle_re,
 //                                first_unstable_u,drag_ratio,runs,wall_s,radius,distance,
-//                                min_steps,note,failure
+//                                min_steps,u_low,u_high,resolution,note,failure
 //   stability_coupled_<rule>.png one heat map per bounce-back rule: tau (rows) x operator
 //                                (columns), the largest stable u printed in each cell
 //   stability.md                 the map as a Markdown table (docs/stability.md)
@@ -20,7 +20,7 @@ namespace rwmi::stability {
 
 inline constexpr const char* kCoupledHeader =
     "tau,collision,bounce_back,max_stable_u,particle_re,first_unstable_u,drag_ratio,runs,wall_s,"
-    "radius,distance,min_steps,note,failure";
+    "radius,distance,min_steps,u_low,u_high,resolution,note,failure";
 
 struct CoupledMapOptions {
   std::vector<double> taus;
@@ -38,6 +38,12 @@ CoupledMapOptions coupled_map_options(bool quick);
 // Every (tau, operator, rule) of the options, in that nesting order; `progress` after each.
 std::vector<StabilityEntry> run_coupled_map(
     const CoupledMapOptions& options, const std::function<void(const StabilityEntry&)>& progress);
+
+// Reads a stability_coupled.csv back (e.g. several `--taus` runs' files joined under one
+// header): the entries and the settings of its first row. InputError naming the file and row
+// when a column is missing or a value does not parse.
+std::vector<StabilityEntry> read_coupled_csv(const std::filesystem::path& path,
+                                             DrivenSphereSettings& settings);
 
 void write_coupled_csv(const std::filesystem::path& path, const std::vector<StabilityEntry>& map,
                        const DrivenSphereSettings& settings);

@@ -80,8 +80,8 @@ DriveOutcome drive_sphere(const DrivenSphereCase& c, double u, const DrivenSpher
   out.drag_ratio = late_drag / late_steps / quasi_steady_drag(u, s.radius, c.tau);
   if (!(std::abs(out.drag_ratio) <= kDragBand)) {
     out.stable = false;
-    out.reason = "drag ratio " + format_ratio(out.drag_ratio) + " outside [-" +
-                 format_ratio(kDragBand) + ", " + format_ratio(kDragBand) + "]";
+    out.reason =
+        "drag ratio " + format_ratio(out.drag_ratio) + " outside +-" + format_ratio(kDragBand);
   }
   return out;
 }

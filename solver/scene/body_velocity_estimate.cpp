@@ -50,9 +50,9 @@ const BodySpeedEstimate* BodySpeedReport::largest() const {
 
 namespace {
 
-std::string brief(double x) {
+std::string brief(double x, int digits = 3) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.3g", x);
+  std::snprintf(text, sizeof text, "%.*g", digits, x);
   return text;
 }
 
@@ -142,7 +142,7 @@ std::vector<std::string> check_body_speeds(const Scene& scene) {
   const coupling::BounceBack rule = scene.bodies.bounce_back;
   const std::string limit =
       "lattice velocity " + brief(r.stable_limit) + " of " + lbm::to_string(collision) + " with " +
-      coupling::bounce_back_name(rule) + " bounce-back at tau = " + brief(r.tau) +
+      coupling::bounce_back_name(rule) + " bounce-back at tau = " + brief(r.tau, 6) +
       " (coupled stability map, docs/stability.md)";
   const std::string remedy = "a smaller numerics.dt (u scales with dt/dx) or a larger domain.dx" +
                              operator_advice(collision, rule, r.tau);

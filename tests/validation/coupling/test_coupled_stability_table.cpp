@@ -1,7 +1,7 @@
 // Quick tier (issue 15): the solver's coupled stability table (solver/coupling/
 // coupled_stability.cpp) cannot drift from the code that measured it. For the pair the shipped
-// scenes use (regularized with linear bounce-back) at the paper's tau = 0.5006, and one more
-// entry, the measurement's own driven-sphere run (pipelines/stability, the full map's settings)
+// scenes use (regularized with linear bounce-back) at the paper's tau = 0.5006, and TRT with
+// linear there, the measurement's own driven-sphere run (pipelines/stability, the full map's settings)
 // is stable at 0.8 x the table's value and unstable at 1.5 x it. The bisection that produced the
 // table brackets the limit to 5 %, so both margins are several brackets wide.
 #include <gtest/gtest.h>
@@ -34,8 +34,9 @@ TEST(CoupledStabilityTable, RegularizedLinearAtThePapersTau) {
   expect_table_entry_holds({lbm::Collision::kRegularized, coupling::BounceBack::kLinear, 0.5006});
 }
 
-TEST(CoupledStabilityTable, TrtLinearAtTau0_51) {
-  expect_table_entry_holds({lbm::Collision::kTrt, coupling::BounceBack::kLinear, 0.51});
+// TRT, the operator the scenes get by default from tau >= 0.55 on.
+TEST(CoupledStabilityTable, TrtLinearAtThePapersTau) {
+  expect_table_entry_holds({lbm::Collision::kTrt, coupling::BounceBack::kLinear, 0.5006});
 }
 
 }  // namespace
