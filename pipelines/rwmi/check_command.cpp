@@ -1,8 +1,8 @@
 // rwmi check [SCENE] [--set key.path=value ...]: validates a scene and prints its plan (units,
 // enabled modules, lattice, solute, number of steps, output schedule, memory estimate). With
 // lbm and particles it also estimates the bodies' peak lattice velocity and refuses the scene
-// (exit 2) above the operator's stable limit (solver/scene/body_velocity_estimate.hpp). Writes
-// nothing.
+// (exit 2) above the coupled stability map's limit for its operator, bounce-back rule and tau
+// (solver/scene/body_velocity_estimate.hpp, docs/stability.md). Writes nothing.
 #include <memory>
 #include <string>
 #include <vector>
