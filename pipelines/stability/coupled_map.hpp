@@ -32,7 +32,8 @@ struct CoupledMapOptions {
 // The full map: tau in {0.5006, 0.501, 0.505, 0.51, 0.55, 0.6, 0.8, 1.0}, bgk, trt,
 // regularized, linear, ibb, halfway, 5 % bisection. Quick (<= ~5 minutes on 2 threads): tau in
 // {0.5006, 0.51, 0.6, 1.0}, 25 % bisection, a 10-cell crossing of at least 1000 steps (so its
-// limits lie above the full map's: shorter runs leave slow instabilities less time).
+// limits are not the full map's: shorter runs leave slow instabilities less time, and the
+// coarser bracket's stable end lies lower).
 CoupledMapOptions coupled_map_options(bool quick);
 
 // Every (tau, operator, rule) of the options, in that nesting order; `progress` after each.

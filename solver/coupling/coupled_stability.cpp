@@ -5,11 +5,12 @@
 namespace rwmi::coupling {
 namespace {
 
-// Produced by `rwmi study stability --parts coupled` (full tier: tau in {0.5006, 0.501, 0.505,
-// 0.51, 0.55, 0.6, 0.8, 1.0}, R = 5 dx, 6R x 4R x 4R periodic box, 20 cells and >= 3000 steps,
-// bisection in log u over [0.005, 0.28] to 5 %): its stability_coupled.csv, max_stable_u.
-// 0.28 means "stable at the bracket's top" (the lattice guard's Mach 0.5 is u = 0.289); 0:
-// unstable already at u = 0.005. Columns per operator: linear, ibb, halfway.
+// Produced by `rwmi study stability --parts coupled` (the full map: tau in {0.5006, 0.501,
+// 0.505, 0.51, 0.55, 0.6, 0.8, 1.0}, R = 5 dx, 6R x 4R x 4R periodic box, 20 cells and >= 3000
+// steps, bisection in log u over [0.005, 0.28] to 5 %; run split over processes with --taus and
+// joined, docs/stability.md "Regenerating"): the max_stable_u column of its
+// stability_coupled.csv. 0: unstable already at u = 0.005 (every moving body is refused).
+// Columns per operator: linear, ibb, halfway.
 struct CoupledStabilityRow {
   double tau;
   double bgk[3], trt[3], regularized[3];

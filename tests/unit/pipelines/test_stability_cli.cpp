@@ -1,6 +1,7 @@
 // `rwmi check` against the coupled stability map (issue 15): a scene whose driven body moves
 // faster than the map's limit for its operator, bounce-back rule and tau is refused with exit 2
-// and a message naming the keys to change; above 80 % of the limit it passes with a warning,
+// and a message naming the keys to change (by `rwmi run` too, before it writes anything); above
+// 80 % of the limit it passes with a warning,
 // well below it without one. And `rwmi study stability` refuses an unknown part (exit 2).
 #include <gtest/gtest.h>
 
@@ -59,6 +60,13 @@ TEST(StabilityCheck, RefusesWarnsAndAcceptsFromTheCoupledMap) {
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   for (const char* key : {"numerics.dt", "domain.dx", "numerics.collision", "coupled stability"})
     EXPECT_TRUE(has(refused.output, key)) << key << ": " << refused.output;
+  // `rwmi run` makes the same check before it writes anything.
+  const fs::path refused_scene = driven_scene(dir, 1.2 * limit, "linear");
+  const rwmi_testing::ProcessResult run =
+      run_rwmi("run '" + refused_scene.string() + "' --out run_out", dir);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_TRUE(has(run.output, "numerics.dt")) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "run_out"));
   const rwmi_testing::ProcessResult warned = check(0.9);
   EXPECT_EQ(warned.exit_code, 0) << warned.output;
   EXPECT_TRUE(has(warned.output, "warning: the bodies' estimated peak lattice velocity"))
