@@ -34,7 +34,10 @@ void run_reporting_errors(CommandStatus& status, Body&& body) {
 }
 
 void register_commands(CLI::App& app, CommandStatus& status);
-// `rwmi study pareto` and its hidden child `rwmi study pareto-one` (study_pareto.cpp).
+// `rwmi study pareto` and its hidden child `rwmi study pareto-one` (study_pareto_command.cpp).
 void register_study_pareto(CLI::App& study, CommandStatus& status);
+
+// `rwmi study stability` (study_stability_command.cpp), a subcommand of `rwmi study`.
+void register_study_stability(CLI::App& study, CommandStatus& status);
 
 }  // namespace rwmi

@@ -216,6 +216,7 @@ void register_study_command(CLI::App& app, CommandStatus& status) {
   register_oscillator(*study, status);
   register_analyse(*study, status);
   register_study_pareto(*study, status);
+  register_study_stability(*study, status);
 }
 
 }  // namespace rwmi

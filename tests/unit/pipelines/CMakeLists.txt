@@ -40,3 +40,13 @@ endif()
 if(TARGET rwmi_pareto)
   rwmi_add_test(test_pareto SOURCES test_pareto.cpp DEPS rwmi::pareto LABELS unit)
 endif()
+# `rwmi check` against the coupled stability map, `rwmi study stability`'s input errors
+# (issue 15).
+if(TARGET rwmi)
+  rwmi_add_test(test_stability_cli SOURCES test_stability_cli.cpp
+    DEPS rwmi::coupling nlohmann_json::nlohmann_json LABELS unit)
+  target_compile_definitions(test_stability_cli PRIVATE RWMI_BINARY="$<TARGET_FILE:rwmi>"
+    RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_stability_cli PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(test_stability_cli rwmi)
+endif()
