@@ -22,9 +22,10 @@ file(READ ${PROJECT_SOURCE_DIR}/pipelines/scenes/paper_4_oscillator_quick.json
 configure_file(oscillator_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp @ONLY)
 
 add_executable(rwmi main.cpp scene_input.cpp scene_run.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
-  oscillator_runs.cpp ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp ${RWMI_COMMAND_SOURCES})
+  oscillator_runs.cpp ${CMAKE_CURRENT_BINARY_DIR}/oscillator_scenes.cpp ${RWMI_COMMAND_SOURCES}
+  study_stress.cpp)
 target_link_libraries(rwmi PRIVATE rwmi_options CLI11::CLI11)
-foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis study pareto)
+foreach(lib scene io rwm lbm shape shape_mesh dem imaging coupling vis study pareto stress)
   if(TARGET rwmi_${lib})
     target_link_libraries(rwmi PRIVATE rwmi::${lib})
   endif()

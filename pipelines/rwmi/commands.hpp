@@ -34,5 +34,7 @@ void run_reporting_errors(CommandStatus& status, Body&& body) {
 }
 
 void register_commands(CLI::App& app, CommandStatus& status);
+// `rwmi study stress` (study_stress.cpp), added by register_study_command.
+void register_study_stress(CLI::App& study, CommandStatus& status);
 
 }  // namespace rwmi

@@ -215,6 +215,7 @@ void register_study_command(CLI::App& app, CommandStatus& status) {
   study->require_subcommand(1);
   register_oscillator(*study, status);
   register_analyse(*study, status);
+  register_study_stress(*study, status);
 }
 
 }  // namespace rwmi

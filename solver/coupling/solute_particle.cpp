@@ -214,6 +214,20 @@ bool SoluteBodyInteraction::classify_and_treat(SoluteParticles& p, std::size_t i
         end = refill(bodies, sweeper, bodies.after(sweeper).body(end), p.id[i], step, work, st);
     }
   }
+  // The domain faces, applied to the end here (apply_faces then finds it inside the box): a
+  // reflecting face may mirror a reflected end into a body near the wall (issue 15, found by
+  // `rwmi study stress`); then, as Algorithm 2 does for an end inside a body, return to x_p.
+  Vec3 at_faces = end;
+  bool leaves = false;
+  for (int axis = 0; axis < 3; ++axis)
+    leaves = leaves || apply_axis_boundary(at_faces[axis], axis, domain_) >= 0;
+  if (!leaves && at_faces != end) {
+    end = at_faces;
+    if (containing_body(bodies, end, work.inside) >= 0) {
+      ++st.returned_to_start;
+      end = xp;
+    }
+  }
   settle_outside(bodies, end, work);
   if (!end.allFinite()) {  // reported at this step, not by the next step's walk
     if (work.non_finite < 0) work.non_finite = static_cast<std::int64_t>(i);

@@ -4,9 +4,14 @@
 // A linear contact of stiffness k between two bodies of mass m and smallest principal moment I,
 // with lever arm r (the bounding radius), has the highest angular frequency
 //   omega^2 = k (2/m + 2 r^2 / I)  (translation plus rotation of both bodies),
-// and velocity Verlet is stable for dt < 2/omega (the critical step). The allowed step is
-// safety * critical (default 0.2: ~15 steps per contact for spheres, which keeps the
-// restitution of the spring-dashpot within 1%).
+// and velocity Verlet is stable for dt < 2/omega. With the dashpot (damping ratio zeta from the
+// restitution, contact_law.hpp) the explicit scheme's bound shrinks to
+//   dt_crit = (2/omega) (sqrt(1 + zeta^2) - zeta)
+// (central differences with viscous damping; e = 0.5: x 0.81, e = 0.3: x 0.70), taken for the
+// most damped material. Without that factor a resting pack of damped spheres (e = 0.3) gained
+// energy from dt = 0.9 x the undamped estimate (issue 15, docs/stress.md). The allowed step
+// is safety * critical (default 0.2: ~15 steps per binary sphere contact; the measured errors
+// at that step are in docs/stress.md).
 #include <vector>
 
 #include "solver/dem/contact_law.hpp"
@@ -15,11 +20,14 @@
 
 namespace rwmi::dem {
 
-// Critical step over all bodies and the stiffest material (inf when there are no bodies).
+// Critical step over all bodies, the stiffest and the most damped material (inf when there are
+// no bodies).
 double critical_time_step(const RigidBodies& bodies, const std::vector<ContactShape>& shapes,
                           const std::vector<Material>& materials);
-// Critical step for one body type: mass m, smallest moment I, lever r, stiffness k.
+// Undamped critical step for one body type: mass m, smallest moment I, lever r, stiffness k.
 double critical_time_step(double mass, double min_inertia, double lever, double stiffness);
+// The factor sqrt(1 + zeta^2) - zeta in (0, 1] by which damping ratio zeta >= 0 shortens it.
+double damped_step_factor(double zeta);
 
 // Number of DEM sub-steps per fluid step; throws rwmi::InputError("numerics.dem_dt") unless
 // fluid_dt / dem_dt is an integer (to 1e-6 relative).
