@@ -2,13 +2,15 @@
 // enabled modules, lattice, solute, number of steps, output schedule, memory estimate). With
 // lbm and particles it also estimates the bodies' peak lattice velocity and refuses the scene
 // (exit 2) above the operator's stable limit (solver/scene/body_velocity_estimate.hpp). Writes
-// nothing.
+// nothing. It also prints the warnings of the stability stress measurements
+// (pipelines/stress/stress_guard.hpp).
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/scene_input.hpp"
+#include "pipelines/stress/stress_guard.hpp"
 #include "solver/scene/body_velocity_estimate.hpp"
 #include "solver/scene/module_plan.hpp"
 
@@ -28,6 +30,7 @@ int check(const CheckArguments& args) {
   std::printf("scene: %s: valid\n%s", scene_origin(args.scene).c_str(),
               scene::describe_plan(scene, plan).c_str());
   for (const std::string& line : body_speeds) std::printf("%s\n", line.c_str());
+  for (const std::string& line : stress::stress_warnings(scene)) std::printf("%s\n", line.c_str());
   return kExitOk;
 }
 

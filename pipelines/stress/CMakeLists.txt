@@ -5,7 +5,7 @@ if(NOT TARGET rwmi_coupling OR NOT TARGET rwmi_vis OR NOT TARGET rwmi_scene)
   return()
 endif()
 rwmi_add_module(stress
-  SOURCES stress_output.cpp dem_collision.cpp dem_pack.cpp dem_stress.cpp walk_gap.cpp
+  SOURCES stress_output.cpp stress_guard.cpp dem_collision.cpp dem_pack.cpp dem_stress.cpp walk_gap.cpp
     walk_stress.cpp
   DEPS rwmi::common rwmi::io rwmi::rwm rwmi::dem rwmi::shape rwmi::coupling rwmi::scene
     rwmi::vis Eigen3::Eigen)

@@ -26,14 +26,16 @@ dem::ContactShape stress_contact_shape(const std::string& name, double radius) {
 
 namespace {
 
-constexpr double kRadius = 5e-3;     // equivalent radius of every body [m] (dem_pour_AD.json)
-constexpr double kSafety = 0.2;      // numerics.dem_safety's default
-constexpr double kEnergyTol = 0.01;  // 1 %: the accuracy the default safety is meant to keep
+constexpr double kRadius = 5e-3;          // equivalent radius of every body [m] (dem_pour_AD.json)
+constexpr double kErrorTolerance = 0.01;  // 1 %: what "accurate" means in the findings
 
 struct DemSweep {
   std::vector<std::string> shapes = {"sphere", "D"};
   std::vector<double> stiffnesses, ratios, pack_ratios;
   std::vector<double> restitutions = {1.0, 0.5};
+  // Contact solver tolerances of the metaball (non-sphere) rows: the time stepping's default
+  // (0) and a tight one that isolates the time-step error from the contact-geometry error.
+  std::vector<double> tolerances = {0.0, 1e-8};
   int orientations = 3;  // random orientations of D per setting
   PackSettings pack;
 };
@@ -42,14 +44,14 @@ DemSweep dem_sweep(Sweep sweep) {
   DemSweep s;
   if (sweep == Sweep::kQuick) {
     s.stiffnesses = {1e4, 1e5};
-    s.ratios = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 2.5, 3.0};
-    s.pack_ratios = {0.2, 0.5, 1.0, 1.5, 2.0};
+    s.ratios = {0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 2.5, 3.0};
+    s.pack_ratios = {0.2, 0.5, 0.8, 1.0, 1.2, 1.5, 2.0};
     s.pack.count = 20;
   } else {
     s.stiffnesses = {1e3, 1e4, 1e5, 1e6};
-    s.ratios = {0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.85,
-                1.0,  1.2, 1.4,  1.6, 1.8, 2.0, 2.2, 2.5, 3.0};
-    s.pack_ratios = {0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5};
+    s.ratios = {0.01, 0.02, 0.03, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6,
+                0.7,  0.85, 1.0,  1.2,  1.4, 1.6,  1.8, 2.0, 2.2, 2.5, 3.0};
+    s.pack_ratios = {0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.5, 1.75, 2.0, 2.5};
     s.orientations = 12;
     s.pack.count = 50;
   }
@@ -94,6 +96,7 @@ Table collision_table(const std::vector<CollisionRow>& rows) {
   t.header = {"shape",
               "k_n_N_per_m",
               "restitution_set",
+              "contact_tolerance",
               "dt_over_dt_crit",
               "dt_s",
               "dt_crit_s",
@@ -106,12 +109,13 @@ Table collision_table(const std::vector<CollisionRow>& rows) {
               "contact_steps_min",
               "unstable"};
   for (const CollisionRow& r : rows)
-    t.rows.push_back({r.shape, number(r.settings.stiffness), number(r.settings.restitution),
-                      number(r.settings.ratio), number(r.settings.ratio * r.critical_dt),
-                      number(r.critical_dt), std::to_string(r.orientations),
-                      number(r.energy_min, 6), number(r.energy_max, 6), number(r.restitution, 5),
-                      number(r.restitution_error, 3), number(r.max_overlap, 3),
-                      std::to_string(r.min_contact_steps), std::to_string(r.blew_up)});
+    t.rows.push_back(
+        {r.shape, number(r.settings.stiffness), number(r.settings.restitution),
+         r.settings.contact_tolerance > 0 ? number(r.settings.contact_tolerance) : "1e-3 (default)",
+         number(r.settings.ratio), number(r.settings.ratio * r.critical_dt), number(r.critical_dt),
+         std::to_string(r.orientations), number(r.energy_min, 6), number(r.energy_max, 6),
+         number(r.restitution, 5), number(r.restitution_error, 3), number(r.max_overlap, 3),
+         std::to_string(r.min_contact_steps), std::to_string(r.blew_up)});
   return t;
 }
 
@@ -143,45 +147,63 @@ double collision_error(const CollisionRow& r) {
   return r.shape == "sphere" ? r.restitution_error : 0.0;
 }
 
-// Per (shape, k, e): the first ratio with an error > 1 % and the first unstable ratio.
+std::string collision_key(const CollisionRow& r) {
+  std::string key = r.shape + ", k_n " + number(r.settings.stiffness) + " N/m, e " +
+                    number(r.settings.restitution);
+  if (r.settings.contact_tolerance > 0.0)
+    key += ", contact tolerance " + number(r.settings.contact_tolerance);
+  return key;
+}
+
+std::string ratio_text(double ratio) {
+  return ratio < 1e300 ? number(ratio) : "none swept";
+}
+
+// Per (shape, k, e, tolerance): the largest ratio below which every error is <= 1 % (the
+// accuracy of the step) and the first unstable ratio (E ratio > 2 or a blow-up). The estimate
+// promises stability up to dt / dt_crit = 1: a row unstable there fails the part.
 void collision_findings(const std::vector<CollisionRow>& rows, StressReport& report) {
-  std::map<std::string, std::pair<double, double>> onset;  // key -> (1 % ratio, unstable ratio)
+  struct Onset {
+    double accurate = 0.0, unstable = 1e300;
+    bool inaccurate_yet = false;
+  };
+  std::map<std::string, Onset> onset;
   for (const CollisionRow& r : rows) {
-    if (r.settings.restitution != 1.0 && r.shape != "sphere") continue;
-    const std::string key = r.shape + ", k_n " + number(r.settings.stiffness) + " N/m, e " +
-                            number(r.settings.restitution);
-    auto& [inaccurate, unstable] = onset.try_emplace(key, 1e300, 1e300).first->second;
-    if (collision_error(r) > kEnergyTol) inaccurate = std::min(inaccurate, r.settings.ratio);
-    if (r.blew_up > 0 || r.energy_max > 2.0) unstable = std::min(unstable, r.settings.ratio);
-    if (r.settings.ratio <= kSafety && collision_error(r) > kEnergyTol) {
+    Onset& o = onset[collision_key(r)];
+    const bool unstable = r.blew_up > 0 || r.energy_max > 2.0;
+    if (unstable) o.unstable = std::min(o.unstable, r.settings.ratio);
+    const bool measurable = r.settings.restitution == 1.0 || r.shape == "sphere";
+    if (measurable && collision_error(r) > kErrorTolerance) o.inaccurate_yet = true;
+    if (measurable && !o.inaccurate_yet) o.accurate = r.settings.ratio;
+    if (unstable && r.settings.ratio <= 1.0) {
       report.passed = false;
-      report.findings.push_back("FAIL collision " + key + ": error " +
-                                number(collision_error(r), 3) + " > 1 % at dt/dt_crit " +
+      report.findings.push_back("FAIL collision " + collision_key(r) + ": unstable at dt/dt_crit " +
                                 number(r.settings.ratio));
     }
   }
   for (const auto& [key, o] : onset)
-    report.findings.push_back("collision " + key + ": error > 1 % from dt/dt_crit " +
-                              (o.first < 1e300 ? number(o.first) : "none swept") +
-                              ", unstable (E ratio > 2) from " +
-                              (o.second < 1e300 ? number(o.second) : "none swept"));
+    report.findings.push_back("collision " + key + ": error <= 1 % up to dt/dt_crit " +
+                              (o.accurate > 0.0 ? number(o.accurate) : "none swept") +
+                              ", unstable (E ratio > 2) from " + ratio_text(o.unstable));
 }
 
+// Per shape: the first ratio at which the resting pack gains energy or blows up; a gain at
+// dt / dt_crit <= 1 fails the part.
 void pack_findings(const std::vector<std::pair<std::string, PackResult>>& rows,
                    StressReport& report) {
   std::map<std::string, double> unstable;
   for (const auto& [shape, r] : rows) {
     auto& u = unstable.try_emplace(shape, 1e300).first->second;
-    if (r.blew_up || r.energy_growth_rate > 0.0) u = std::min(u, r.ratio);
-    if (r.ratio <= kSafety && (r.blew_up || r.energy_growth_rate > 0.0)) {
+    const bool grows = r.blew_up || r.energy_growth_rate > 0.0;
+    if (grows) u = std::min(u, r.ratio);
+    if (grows && r.ratio <= 1.0) {
       report.passed = false;
       report.findings.push_back("FAIL pack " + shape + ": energy grows at dt/dt_crit " +
                                 number(r.ratio));
     }
   }
   for (const auto& [shape, u] : unstable)
-    report.findings.push_back("pack " + shape + ": energy grows from dt/dt_crit " +
-                              (u < 1e300 ? number(u) : "none swept"));
+    report.findings.push_back("pack " + shape + ": energy grows from dt/dt_crit " + ratio_text(u));
 }
 
 vis::ChartSpec collision_chart(const std::vector<CollisionRow>& rows) {
@@ -193,7 +215,8 @@ vis::ChartSpec collision_chart(const std::vector<CollisionRow>& rows) {
   std::map<std::string, vis::Series> series;
   for (const CollisionRow& r : rows) {
     if (r.settings.restitution != 1.0) continue;
-    vis::Series& s = series[r.shape + " k=" + number(r.settings.stiffness)];
+    vis::Series& s = series[r.shape + " k=" + number(r.settings.stiffness) +
+                            (r.settings.contact_tolerance > 0.0 ? " tol 1e-8" : "")];
     s.style = vis::SeriesStyle::kLinePoints;
     s.x.push_back(r.settings.ratio);
     s.y.push_back(std::clamp(collision_error(r), 1e-8, 1e3));
@@ -231,12 +254,16 @@ std::vector<CollisionRow> collision_sweep(const DemSweep& sweep) {
     const dem::ContactShape shape = stress_contact_shape(name, kRadius);
     for (double k : sweep.stiffnesses)
       for (double e : sweep.restitutions)
-        for (double ratio : sweep.ratios) {
-          CollisionSettings s;
-          s.stiffness = k;
-          s.restitution = e;
-          s.ratio = ratio;
-          rows.push_back(collision_row(name, shape, s, sweep.orientations));
+        for (double tolerance : sweep.tolerances) {
+          if (name == "sphere" && tolerance > 0.0) continue;  // a one-point core: exact anyway
+          for (double ratio : sweep.ratios) {
+            CollisionSettings s;
+            s.stiffness = k;
+            s.restitution = e;
+            s.contact_tolerance = tolerance;
+            s.ratio = ratio;
+            rows.push_back(collision_row(name, shape, s, sweep.orientations));
+          }
         }
   }
   return rows;

@@ -1,4 +1,4 @@
-foreach(module rwm lbm dem imaging coupling scene fluid_particle pipelines)
+foreach(module rwm lbm dem imaging coupling scene fluid_particle pipelines stress)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

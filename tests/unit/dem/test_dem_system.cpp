@@ -111,8 +111,10 @@ DemSystem crowded_box(int threads, int steps) {
 }
 
 TEST(DemSystem, CrowdedBoxIsBitIdenticalForOneAndTwoThreads) {
-  const DemSystem one = crowded_box(1, 200);
-  const DemSystem two = crowded_box(2, 200);
+  // 250 steps of 0.2 x the damped critical step (x 0.81 at e = 0.5, issue 15): the same
+  // simulated time as 200 steps of the undamped one, so that enough bodies reach the walls.
+  const DemSystem one = crowded_box(1, 250);
+  const DemSystem two = crowded_box(2, 250);
   EXPECT_EQ(thread_count(), 2);
   set_thread_count(0);
   std::printf("bodies %zu, candidate pairs %zu, contacts %zu (%zu with walls)\n",

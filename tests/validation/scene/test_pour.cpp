@@ -107,11 +107,12 @@ void expect_at_rest(const Pour& p) {
 }  // namespace
 
 #ifdef RWMI_POUR_TIER_QUICK
-// 24 particles (6 of each shape) in a 5 cm x 5 cm x 15 cm box, 1 s.
+// 24 particles (6 of each shape) in a 5 cm x 5 cm x 15 cm box, 1.5 s (with the damped critical
+// step of issue 15 the last grain still crept at 1 s: 7e-7 J; 1.2e-7 J at 1.25 s, 7e-8 J at 1.5 s).
 TEST(DemPourQuick, SettlesToRest) {
   const Pour p = run_pour(
       {"particles.fill.0.count=24", "domain.max=[0.05,0.05,0.15]",
-       "particles.fill.0.max=[0.05,0.05,0.15]", "numerics.end_time=1.0", "output.every_time=0.25"},
+       "particles.fill.0.max=[0.05,0.05,0.15]", "numerics.end_time=1.5", "output.every_time=0.25"},
       "quick");
   expect_at_rest(p);
 }
