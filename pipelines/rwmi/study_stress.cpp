@@ -54,7 +54,7 @@ void register_study_stress(CLI::App& study, CommandStatus& status) {
   auto args = std::make_shared<StressArguments>();
   CLI::App* app = study.add_subcommand(
       "stress", "stability stress: DEM step vs critical step, random-walk step vs body gap");
-  app->add_flag("--quick", args->quick, "the reduced sweep (about a minute)");
+  app->add_flag("--quick", args->quick, "the reduced sweep (1-2 minutes)");
   app->add_option("--parts", args->parts, "comma-separated parts: dem, walk (default both)");
   app->add_option("--out", args->out, "output folder (default out/study_stress)");
   app->callback(

@@ -187,14 +187,17 @@ void collision_findings(const std::vector<CollisionRow>& rows, StressReport& rep
                               ", unstable (E ratio > 2) from " + ratio_text(o.unstable));
 }
 
-// Per shape: the first ratio at which the resting pack gains energy or blows up; a gain at
-// dt / dt_crit <= 1 fails the part.
+// Per shape: the first ratio at which the resting pack gains energy (faster than
+// kPackGrowthNoise, above the creep of a pack still settling: |rate| <= 0.5 / s measured at
+// stable steps) or blows up; a gain at dt / dt_crit <= 1 fails the part.
+constexpr double kPackGrowthNoise = 0.5;  // [N m g R_eq per s]
+
 void pack_findings(const std::vector<std::pair<std::string, PackResult>>& rows,
                    StressReport& report) {
   std::map<std::string, double> unstable;
   for (const auto& [shape, r] : rows) {
     auto& u = unstable.try_emplace(shape, 1e300).first->second;
-    const bool grows = r.blew_up || r.energy_growth_rate > 0.0;
+    const bool grows = r.blew_up || r.energy_growth_rate > kPackGrowthNoise;
     if (grows) u = std::min(u, r.ratio);
     if (grows && r.ratio <= 1.0) {
       report.passed = false;
@@ -208,18 +211,18 @@ void pack_findings(const std::vector<std::pair<std::string, PackResult>>& rows,
 
 vis::ChartSpec collision_chart(const std::vector<CollisionRow>& rows) {
   vis::ChartSpec spec;
-  spec.title = "DEM binary collision, e = 1: worst energy error";
-  spec.x_label = "dt / dt_crit (estimate)";
-  spec.y_label = "|E after / E before - 1|";
-  spec.log_x = spec.log_y = true;
+  spec.title = "DEM binary collision, k_n = 1e4 N/m: worst error";
+  spec.x_label = "log10 dt / dt_crit (estimate)";
+  spec.y_label = "log10 error (e = 1: |E1/E0 - 1|, e = 0.5: |e_meas/e - 1|)";
   std::map<std::string, vis::Series> series;
   for (const CollisionRow& r : rows) {
-    if (r.settings.restitution != 1.0) continue;
-    vis::Series& s = series[r.shape + " k=" + number(r.settings.stiffness) +
+    if (r.settings.stiffness != 1e4) continue;
+    if (r.settings.restitution != 1.0 && r.shape != "sphere") continue;  // no reference for D
+    vis::Series& s = series[r.shape + " e=" + number(r.settings.restitution) +
                             (r.settings.contact_tolerance > 0.0 ? " tol 1e-8" : "")];
     s.style = vis::SeriesStyle::kLinePoints;
-    s.x.push_back(r.settings.ratio);
-    s.y.push_back(std::clamp(collision_error(r), 1e-8, 1e3));
+    s.x.push_back(std::log10(r.settings.ratio));
+    s.y.push_back(std::log10(std::clamp(collision_error(r), 1e-8, 1e3)));
   }
   for (auto& [name, s] : series) {
     s.name = name;
@@ -231,15 +234,14 @@ vis::ChartSpec collision_chart(const std::vector<CollisionRow>& rows) {
 vis::ChartSpec pack_chart(const std::vector<std::pair<std::string, PackResult>>& rows) {
   vis::ChartSpec spec;
   spec.title = "DEM resting pack: kinetic energy at the end";
-  spec.x_label = "dt / dt_crit (estimate)";
-  spec.y_label = "E_kin / (N m g R_eq)";
-  spec.log_x = spec.log_y = true;
+  spec.x_label = "log10 dt / dt_crit (estimate)";
+  spec.y_label = "log10 E_kin / (N m g R_eq)";
   std::map<std::string, vis::Series> series;
   for (const auto& [shape, r] : rows) {
     vis::Series& s = series[shape];
     s.style = vis::SeriesStyle::kLinePoints;
-    s.x.push_back(r.ratio);
-    s.y.push_back(std::clamp(r.kinetic_end, 1e-12, 1e3));
+    s.x.push_back(std::log10(r.ratio));
+    s.y.push_back(std::log10(std::clamp(r.kinetic_end, 1e-12, 1e3)));
   }
   for (auto& [name, s] : series) {
     s.name = name;

@@ -8,17 +8,30 @@
 namespace rwmi::stress {
 namespace {
 
+struct MeasuredError {
+  double ratio, damped, elastic;
+};
+// `rwmi study stress` (full sweep): worst over k_n = 1e3, 1e4, 1e5, 1e6 N/m.
+constexpr MeasuredError kMeasured[] = {
+    {0.01, 0.0031, 0.00001}, {0.02, 0.0087, 0.00003}, {0.03, 0.0081, 0.00005},
+    {0.05, 0.018, 0.0005},   {0.1, 0.029, 0.0027},    {0.15, 0.036, 0.0063},
+    {0.2, 0.064, 0.0103},    {0.3, 0.12, 0.020},      {0.4, 0.14, 0.039},
+    {0.5, 0.20, 0.048},      {0.6, 0.20, 0.069},      {0.7, 0.28, 0.055},
+    {0.85, 0.38, 0.23},      {1.0, 0.28, 0.26}};
+
 void dem_warning(const scene::BodiesConfig& b, std::vector<std::string>& out) {
   if (!b.enabled || !(b.critical_dt > 0.0) || !std::isfinite(b.critical_dt)) return;
+  bool damped = false;
+  for (const dem::Material& m : b.materials) damped = damped || m.restitution < 1.0;
   const double ratio = b.dem_dt / b.critical_dt;
-  if (ratio <= kDemAccurateRatio * (1 + 1e-9)) return;
+  const double error = dem_error_at(ratio, damped);
+  if (error <= 0.01) return;
   out.push_back("warning: numerics.dem_dt = " + number(b.dem_dt) + " s is " + number(ratio, 3) +
-                " x the critical step " + number(b.critical_dt) + " s; above " +
-                number(kDemAccurateRatio) +
-                " x the measured binary-collision errors pass 1 % (restitution up to 6 % at 0.2,"
-                " docs/stress.md); for 1 % set numerics.dem_dt <= " +
-                number(kDemAccurateRatio * b.critical_dt) +
-                " s (or numerics.dem_safety <= " + number(kDemAccurateRatio) + ")");
+                " x the critical step " + number(b.critical_dt) + " s: binary collisions at " +
+                "that step missed the " + (damped ? "restitution" : "energy") + " by up to " +
+                number(100.0 * error, 2) + " % (docs/stress.md); for 1 % set numerics.dem_dt <= " +
+                number((damped ? kDemAccurateRatio : 0.15) * b.critical_dt) +
+                " s (or numerics.dem_safety <= " + number(damped ? kDemAccurateRatio : 0.15) + ")");
 }
 
 void walk_warning(const scene::Scene& scene, std::vector<std::string>& out) {
@@ -43,6 +56,12 @@ void walk_warning(const scene::Scene& scene, std::vector<std::string>& out) {
 }
 
 }  // namespace
+
+double dem_error_at(double ratio, bool damped) {
+  for (const MeasuredError& m : kMeasured)
+    if (ratio <= m.ratio * (1 + 1e-9)) return damped ? m.damped : m.elastic;
+  return 1.0;
+}
 
 std::vector<std::string> stress_warnings(const scene::Scene& scene) {
   std::vector<std::string> out;

@@ -81,15 +81,14 @@ void walk_findings(const std::vector<GapResult>& rows, StressReport& report) {
 vis::ChartSpec walk_chart(const std::vector<GapResult>& rows) {
   vis::ChartSpec spec;
   spec.title = "Random walk between two bodies: uniformity";
-  spec.x_label = "step length sqrt(2 D dt) / gap";
-  spec.y_label = "chi^2 / 0.999 critical value";
-  spec.log_x = spec.log_y = true;
+  spec.x_label = "log10 step length sqrt(2 D dt) / gap";
+  spec.y_label = "log10 chi^2 / its 0.999 quantile";
   std::map<std::string, vis::Series> series;
   for (const GapResult& r : rows) {
     vis::Series& s = series[r.settings.shape + " gap " + number(r.settings.gap) + " R"];
     s.style = vis::SeriesStyle::kLinePoints;
-    s.x.push_back(r.settings.step_ratio);
-    s.y.push_back(std::max(r.chi2 / r.chi2_critical, 1e-3));
+    s.x.push_back(std::log10(r.settings.step_ratio));
+    s.y.push_back(std::log10(std::max(r.chi2 / r.chi2_critical, 1e-3)));
   }
   for (auto& [name, s] : series) {
     s.name = name;
@@ -97,8 +96,9 @@ vis::ChartSpec walk_chart(const std::vector<GapResult>& rows) {
   }
   vis::Series limit;
   limit.name = "critical (0.999)";
-  limit.x = {rows.front().settings.step_ratio, rows.back().settings.step_ratio};
-  limit.y = {1.0, 1.0};
+  limit.x = {std::log10(rows.front().settings.step_ratio),
+             std::log10(rows.back().settings.step_ratio)};
+  limit.y = {0.0, 0.0};
   limit.color = std::array<double, 3>{0.3, 0.3, 0.3};
   spec.series.push_back(limit);
   return spec;

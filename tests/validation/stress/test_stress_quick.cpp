@@ -7,7 +7,7 @@
 //  - random walk between two bodies 0.2 R apart: the ledger is exact and no solute ends in a
 //    body at every step length, including steps 5x the gap next to a reflecting domain face
 //    (which once mirrored reflected solute back into the bodies); a uniform solute stays
-//    uniform (chi^2 below its 0.999 quantile) for step lengths up to 0.4 R;
+//    uniform (chi^2 below its 0.999 quantile) for step lengths up to 0.3 R_eq;
 //  - the `rwmi check` warnings of stress_guard.hpp.
 #include <gtest/gtest.h>
 
@@ -91,7 +91,7 @@ TEST(StressWalk, LedgerExactAndNothingInsideAtEveryStepLength) {
 
 TEST(StressWalk, UniformSoluteStaysUniformBelowTheLimit) {
   for (const char* shape : {"sphere", "D"})
-    for (double ratio : {0.5, 2.0}) {  // step 0.1 R and 0.4 R (kWalkStepLimit 0.5)
+    for (double ratio : {0.5, 1.5}) {  // step 0.1 R and 0.3 R (kWalkStepLimit)
       const GapResult r = gap_walk(shape, ratio, 40000);
       EXPECT_LT(r.chi2, r.chi2_critical) << shape << " step/gap " << ratio << " dof " << r.dof;
       EXPECT_LT(std::abs(r.gap_bias), 3.3 * r.gap_bias_sigma) << shape << " step/gap " << ratio;
@@ -108,6 +108,7 @@ scene::Scene scene_with_bodies(double dem_ratio, double step_over_radius) {
   s.bodies.enabled = true;
   s.bodies.critical_dt = 1e-4;
   s.bodies.dem_dt = dem_ratio * 1e-4;
+  s.bodies.materials = {dem::Material{}};  // e = 0.5: damped
   scene::BodyShapeConfig shape;
   shape.name = "D";
   shape.equivalent_radius = 1e-3;
@@ -125,11 +126,15 @@ bool mentions(const std::vector<std::string>& lines, const std::string& key) {
 }
 
 TEST(StressGuard, WarnsFromTheMeasuredLimits) {
-  EXPECT_TRUE(stress_warnings(scene_with_bodies(0.05, 0.1)).empty());
+  EXPECT_TRUE(stress_warnings(scene_with_bodies(0.03, 0.1)).empty());
+  EXPECT_DOUBLE_EQ(dem_error_at(0.2, true), 0.064);
+  EXPECT_DOUBLE_EQ(dem_error_at(0.12, false), 0.0063);  // the next swept ratio, 0.15
+  EXPECT_DOUBLE_EQ(dem_error_at(5.0, true), 1.0);
   const auto dem = stress_warnings(scene_with_bodies(0.2, 0.1));
   EXPECT_TRUE(mentions(dem, "numerics.dem_dt"));
   EXPECT_FALSE(mentions(dem, "solute.diffusion"));
-  const auto walk = stress_warnings(scene_with_bodies(0.05, 1.0));
+  EXPECT_TRUE(stress_warnings(scene_with_bodies(0.03, 0.29)).empty());
+  const auto walk = stress_warnings(scene_with_bodies(0.03, 0.31));
   EXPECT_TRUE(mentions(walk, "numerics.dt"));
   EXPECT_TRUE(mentions(walk, "solute.diffusion"));
   EXPECT_TRUE(mentions(walk, "(D, "));
