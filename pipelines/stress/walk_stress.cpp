@@ -1,6 +1,7 @@
 // The random-walk stress sweep (walk_stress.hpp): tables, figure and findings.
 #include "pipelines/stress/walk_stress.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -81,13 +82,13 @@ void walk_findings(const std::vector<GapResult>& rows, StressReport& report) {
 vis::ChartSpec walk_chart(const std::vector<GapResult>& rows) {
   vis::ChartSpec spec;
   spec.title = "Random walk between two bodies: uniformity";
-  spec.x_label = "log10 step length sqrt(2 D dt) / gap";
+  spec.x_label = "log10 step length sqrt(2 D dt) / R_eq";
   spec.y_label = "log10 chi^2 / its 0.999 quantile";
   std::map<std::string, vis::Series> series;
   for (const GapResult& r : rows) {
     vis::Series& s = series[r.settings.shape + " gap " + number(r.settings.gap) + " R"];
     s.style = vis::SeriesStyle::kLinePoints;
-    s.x.push_back(std::log10(r.settings.step_ratio));
+    s.x.push_back(std::log10(r.step_over_radius));
     s.y.push_back(std::log10(std::max(r.chi2 / r.chi2_critical, 1e-3)));
   }
   for (auto& [name, s] : series) {
@@ -96,8 +97,12 @@ vis::ChartSpec walk_chart(const std::vector<GapResult>& rows) {
   }
   vis::Series limit;
   limit.name = "critical (0.999)";
-  limit.x = {std::log10(rows.front().settings.step_ratio),
-             std::log10(rows.back().settings.step_ratio)};
+  double lo = 1e300, hi = 0.0;
+  for (const GapResult& r : rows) {
+    lo = std::min(lo, r.step_over_radius);
+    hi = std::max(hi, r.step_over_radius);
+  }
+  limit.x = {std::log10(lo), std::log10(hi)};
   limit.y = {0.0, 0.0};
   limit.color = std::array<double, 3>{0.3, 0.3, 0.3};
   spec.series.push_back(limit);

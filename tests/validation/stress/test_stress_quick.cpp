@@ -3,7 +3,8 @@
 //    its energy within 1.5 % (sphere; measured 1.03 %) and 0.5 % (stone D with a tight contact
 //    tolerance; measured 0.07 %), and goes unstable (kinetic energy x 2 or more) above the
 //    undamped Verlet bound (sphere: dt_crit x sqrt(3.5) = 1.87 dt_crit; measured E x 12.8 at 2);
-//  - DEM resting pack of spheres: no energy gain at 0.2 dt_crit, blow-up at 2 dt_crit;
+//  - DEM resting pack of spheres: no energy gain at 0.2 dt_crit, blow-up at 2 dt_crit; a pack
+//    of D stones gains nothing beyond its settling creep at 0.2 dt_crit;
 //  - random walk between two bodies 0.2 R apart: the ledger is exact and no solute ends in a
 //    body at every step length, including steps 5x the gap next to a reflecting domain face
 //    (which once mirrored reflected solute back into the bodies); a uniform solute stays
@@ -65,6 +66,18 @@ TEST(StressDem, SpherePackRestsAtTheDefaultSafetyAndBlowsUpAboveTheBound) {
   EXPECT_LT(r[0].max_overlap_ratio, 0.05);  // measured 0.006 (20 spheres)
   EXPECT_TRUE(r[1].blew_up || r[1].energy_growth_rate > 1.0)
       << "growth " << r[1].energy_growth_rate;
+}
+
+TEST(StressDem, StonePackRestsAtTheDefaultSafety) {
+  PackSettings s;
+  s.count = 8;
+  s.settle_time = 0.25;
+  s.measure_time = 0.02;
+  const std::vector<PackResult> r = run_pack(stress_contact_shape("D", kRadius), s, {0.2});
+  EXPECT_FALSE(r[0].blew_up);
+  // Creep of a pack still settling stays within +-0.5 N m g R_eq / s (measured, 50 stones).
+  EXPECT_LT(r[0].energy_growth_rate, 0.5);
+  EXPECT_LT(r[0].max_overlap_ratio, 0.5);  // measured 0.21 R_s (50 stones)
 }
 
 GapResult gap_walk(const std::string& shape, double step_ratio, long particles) {
