@@ -1,4 +1,5 @@
 add_subdirectory(study)
 add_subdirectory(pareto)
 add_subdirectory(stability)
+add_subdirectory(stress)
 add_subdirectory(rwmi)

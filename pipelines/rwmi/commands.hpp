@@ -40,4 +40,7 @@ void register_study_pareto(CLI::App& study, CommandStatus& status);
 // `rwmi study stability` (study_stability_command.cpp), a subcommand of `rwmi study`.
 void register_study_stability(CLI::App& study, CommandStatus& status);
 
+// `rwmi study stress` (study_stress_command.cpp), added by register_study_command.
+void register_study_stress(CLI::App& study, CommandStatus& status);
+
 }  // namespace rwmi

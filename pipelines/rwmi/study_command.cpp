@@ -217,6 +217,7 @@ void register_study_command(CLI::App& app, CommandStatus& status) {
   register_analyse(*study, status);
   register_study_pareto(*study, status);
   register_study_stability(*study, status);
+  register_study_stress(*study, status);
 }
 
 }  // namespace rwmi
