@@ -26,7 +26,7 @@ std::string number(const char* format, double x) {
 
 // "0.5006", "0.51", "1": tau without trailing zeros.
 std::string tau_label(double tau) {
-  return number("%.4g", tau);
+  return number("%.6g", tau);
 }
 
 const StabilityEntry* find(const std::vector<StabilityEntry>& map, double tau, Collision c,

@@ -11,11 +11,14 @@ namespace {
 struct MeasuredError {
   double ratio, damped, elastic;
 };
-// `rwmi study stress` (full sweep): worst over k_n = 1e3, 1e4, 1e5, 1e6 N/m.
+// `rwmi study stress` (full sweep): worst over k_n = 1e3, 1e4, 1e5, 1e6 N/m (e = 0.5 for the
+// damped column). Where `rwmi study pareto`'s dem_restitution_sphere (worst over e = 0.2, 0.5,
+// 0.8 and three contact-onset phases) measured more -- 4.9 % at 0.1, 6.6 % at 0.2 -- the damped
+// column takes that, and 0.15 (not in the pareto sweep) the value at 0.2.
 constexpr MeasuredError kMeasured[] = {
     {0.01, 0.0031, 0.00001}, {0.02, 0.0087, 0.00003}, {0.03, 0.0081, 0.00005},
-    {0.05, 0.018, 0.0005},   {0.1, 0.029, 0.0027},    {0.15, 0.036, 0.0063},
-    {0.2, 0.064, 0.0103},    {0.3, 0.12, 0.020},      {0.4, 0.14, 0.039},
+    {0.05, 0.018, 0.0005},   {0.1, 0.049, 0.0027},    {0.15, 0.066, 0.0063},
+    {0.2, 0.066, 0.0103},    {0.3, 0.12, 0.020},      {0.4, 0.14, 0.039},
     {0.5, 0.20, 0.048},      {0.6, 0.20, 0.069},      {0.7, 0.28, 0.055},
     {0.85, 0.38, 0.23},      {1.0, 0.28, 0.26}};
 
@@ -26,12 +29,16 @@ void dem_warning(const scene::BodiesConfig& b, std::vector<std::string>& out) {
   const double ratio = b.dem_dt / b.critical_dt;
   const double error = dem_error_at(ratio, damped);
   if (error <= 0.01) return;
-  out.push_back("warning: numerics.dem_dt = " + number(b.dem_dt) + " s is " + number(ratio, 3) +
+  // Above 5 % (the default dem_safety's bound) a warning; between 1 and 5 % a note with the
+  // step that gives 1 %.
+  const double accurate = damped ? kDemAccurateRatio : 0.15;
+  out.push_back(std::string(error > kDemWarnError ? "warning" : "note") +
+                ": numerics.dem_dt = " + number(b.dem_dt) + " s is " + number(ratio, 3) +
                 " x the critical step " + number(b.critical_dt) + " s: binary collisions at " +
                 "that step missed the " + (damped ? "restitution" : "energy") + " by up to " +
                 number(100.0 * error, 2) + " % (docs/stress.md); for 1 % set numerics.dem_dt <= " +
-                number((damped ? kDemAccurateRatio : 0.15) * b.critical_dt) +
-                " s (or numerics.dem_safety <= " + number(damped ? kDemAccurateRatio : 0.15) + ")");
+                number(accurate * b.critical_dt) +
+                " s (or numerics.dem_safety <= " + number(accurate) + ")");
 }
 
 void walk_warning(const scene::Scene& scene, std::vector<std::string>& out) {

@@ -5,7 +5,8 @@
 namespace rwmi::coupling {
 namespace {
 
-// Produced by `rwmi study stability --parts coupled` (the full map: tau in {0.5006, 0.501,
+// Produced by `rwmi study stability --parts coupled` (the full map: tau in {0.50015 (the
+// default scene's tau; --taus 0.50015 --threads 1), 0.5006, 0.501,
 // 0.505, 0.51, 0.55, 0.6, 0.8, 1.0}, R = 5 dx, 6R x 4R x 4R periodic box, 20 cells and >= 3000
 // steps, bisection in log u over [0.005, 0.28] to 5 %; run split over processes with --taus and
 // joined, docs/stability.md "Regenerating"): the max_stable_u column of its
@@ -18,6 +19,7 @@ struct CoupledStabilityRow {
 constexpr CoupledStabilityRow kMap[] = {
     // clang-format off
     //  tau      bgk: linear ibb halfway   trt: linear ibb halfway   regularized
+    {0.50015, {0.02335, 0, 0}, {0.01031, 0, 0}, {0.09919, 0, 0.00827}},
     {0.5006, {0.04243, 0, 0.005851}, {0.02262, 0.01411, 0.006848}, {0.09919, 0, 0.02059}},
     {0.501, {0.07018, 0, 0.009378}, {0.03405, 0.01503, 0.009987}, {0.109, 0, 0.03861}},
     {0.505, {0.154, 0, 0.04243}, {0.1402, 0.02565, 0.04663}, {0.1358, 0.1316, 0.05997}},

@@ -18,6 +18,7 @@
 #include "solver/dem/contact_shape.hpp"
 #include "solver/dem/forces.hpp"
 #include "solver/dem/rigid_body.hpp"
+#include "solver/dem/time_step.hpp"
 #include "solver/dem/wall.hpp"
 
 namespace rwmi::dem {
@@ -29,9 +30,9 @@ inline ContactSolverOptions dynamics_solver_options() {
 }
 
 struct DemConfig {
-  double dt = 1e-5;     // numerics.dem_dt [s]
-  double safety = 0.2;  // numerics.dem_safety: dt must be <= safety * critical step
-  Domain domain;        // bounds (cell list) and periodic axes
+  double dt = 1e-5;                   // numerics.dem_dt [s]
+  double safety = kDefaultDemSafety;  // numerics.dem_safety: dt <= safety * critical step
+  Domain domain;                      // bounds (cell list) and periodic axes
   BodyForces body_forces;
   std::vector<Material> materials{Material{}};
   std::vector<PlaneWall> walls;

@@ -10,8 +10,7 @@
 // (central differences with viscous damping; e = 0.5: x 0.81, e = 0.3: x 0.70), taken for the
 // most damped material. Without that factor a resting pack of damped spheres (e = 0.3) gained
 // energy from dt = 0.9 x the undamped estimate (issue 15, docs/stress.md). The allowed step
-// is safety * critical (default 0.2: ~15 steps per binary sphere contact; the measured errors
-// at that step are in docs/stress.md).
+// is safety * critical (numerics.dem_safety, default kDefaultDemSafety).
 #include <vector>
 
 #include "solver/dem/contact_law.hpp"
@@ -19,6 +18,12 @@
 #include "solver/dem/rigid_body.hpp"
 
 namespace rwmi::dem {
+
+// The default numerics.dem_safety: the fastest swept dt / dt_crit whose worst measured
+// binary-collision error stays within 5 % (`rwmi study pareto`, docs/accuracy.md: restitution
+// 4.9 % over e = 0.2-0.8, overlap 3.4 %; 6.6 % and 8.8 % at 0.2; `rwmi study stress`: 2.9 % at
+// e = 0.5 over k_n 1e3-1e6 N/m). Within 1 % needs 0.03 (rwmi check prints a note).
+inline constexpr double kDefaultDemSafety = 0.1;
 
 // Critical step over all bodies, the stiffest and the most damped material (inf when there are
 // no bodies).

@@ -395,8 +395,8 @@ void finish_dem(const json& numerics, Scene& scene) {
   safety.min_inclusive = false;
   const json empty = json::object();
   const json& n = numerics.is_object() ? numerics : empty;
-  p.safety =
-      n.contains("dem_safety") ? number_at(n.at("dem_safety"), "numerics.dem_safety", safety) : 0.2;
+  p.safety = n.contains("dem_safety") ? number_at(n.at("dem_safety"), "numerics.dem_safety", safety)
+                                      : dem::kDefaultDemSafety;
   if (n.contains("dem_max_failed_solves")) {
     const json& v = n.at("dem_max_failed_solves");
     const double count =

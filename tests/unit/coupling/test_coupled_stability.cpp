@@ -23,7 +23,7 @@ const BounceBack kRules[] = {BounceBack::kLinear, BounceBack::kVelocityInterpola
 TEST(CoupledStability, TableCoversTheMeasuredTaus) {
   const std::vector<double> taus = coupling::coupled_stability_taus();
   ASSERT_GE(taus.size(), 2u);
-  EXPECT_DOUBLE_EQ(taus.front(), 0.5006);
+  EXPECT_DOUBLE_EQ(taus.front(), 0.50015);  // the default scene's tau
   EXPECT_DOUBLE_EQ(taus.back(), 1.0);
   EXPECT_TRUE(std::is_sorted(taus.begin(), taus.end()));
   for (double tau : taus)
@@ -55,9 +55,9 @@ TEST(CoupledStability, BetweenTableTausTheSmallerNeighbour) {
 TEST(CoupledStability, OutsideTheTableConservative) {
   for (Collision c : kCollisions)
     for (BounceBack r : kRules) {
-      const double first = stable_body_lattice_velocity(c, r, 0.5006);
-      // Below 0.5006: in proportion to tau - 1/2 (0.5003 is half way to 1/2).
-      EXPECT_NEAR(stable_body_lattice_velocity(c, r, 0.5003), 0.5 * first, 1e-12);
+      const double first = stable_body_lattice_velocity(c, r, 0.50015);
+      // Below the first measured tau (0.50015): in proportion to tau - 1/2.
+      EXPECT_NEAR(stable_body_lattice_velocity(c, r, 0.500075), 0.5 * first, 1e-12);
       EXPECT_EQ(stable_body_lattice_velocity(c, r, 0.5), 0.0);
       EXPECT_EQ(stable_body_lattice_velocity(c, r, 0.4), 0.0);
       // Above 1: the last entry.

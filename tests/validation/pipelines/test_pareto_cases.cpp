@@ -92,7 +92,9 @@ TEST(ParetoCases, DemErrorFallsWithTheTimeStepFraction) {
   }
   // The metaball: the step matters, the contact solver's tolerance hardly (the head-on pair's
   // closest points are warm-started from the last step and stationary in the gap, so its error
-  // is second order in the residual): 1e-1 and 1e-3 within 1 % of each other.
+  // is second order in the residual): 1e-1 and 1e-3 within 1 % of each other at 0.05 of the
+  // critical step. (At 0.2 the first-order onset-phase error dominates and the worst of three
+  // phases jumps with any perturbation of the contact point: 4.2 % and 8.8 % measured.)
   for (const std::string name : {"dem_restitution_metaball", "dem_overlap_metaball"}) {
     auto e = run_tiny(cases, name);
     for (const std::string tol : {"1e-1", "1e-3"}) {
@@ -100,9 +102,8 @@ TEST(ParetoCases, DemErrorFallsWithTheTimeStepFraction) {
       EXPECT_GT(e[at + "0.2"], e[at + "0.05"]) << name << " " << tol;
       EXPECT_LT(e[at + "0.05"], 0.05) << name << " " << tol;
     }
-    for (const std::string f : {"0.2", "0.05"})
-      EXPECT_NEAR(e["tolerance=1e-1 dt_fraction=" + f], e["tolerance=1e-3 dt_fraction=" + f], 0.01)
-          << name;
+    EXPECT_NEAR(e["tolerance=1e-1 dt_fraction=0.05"], e["tolerance=1e-3 dt_fraction=0.05"], 0.01)
+        << name;
   }
 }
 

@@ -140,7 +140,7 @@ bool mentions(const std::vector<std::string>& lines, const std::string& key) {
 
 TEST(StressGuard, WarnsFromTheMeasuredLimits) {
   EXPECT_TRUE(stress_warnings(scene_with_bodies(0.03, 0.1)).empty());
-  EXPECT_DOUBLE_EQ(dem_error_at(0.2, true), 0.064);
+  EXPECT_DOUBLE_EQ(dem_error_at(0.2, true), 0.066);  // the pareto sphere pair, e = 0.2-0.8
   EXPECT_DOUBLE_EQ(dem_error_at(0.12, false), 0.0063);  // the next swept ratio, 0.15
   EXPECT_DOUBLE_EQ(dem_error_at(5.0, true), 1.0);
   const auto dem = stress_warnings(scene_with_bodies(0.2, 0.1));
