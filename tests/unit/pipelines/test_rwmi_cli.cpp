@@ -12,31 +12,18 @@
 #include <iterator>
 #include <string>
 
+#include "tests/support/rwmi_process.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using Result = rwmi_testing::ProcessResult;
 
 // Runs `rwmi <arguments>` in folder `cwd`.
 Result rwmi(const std::string& arguments, const fs::path& cwd = fs::temp_directory_path()) {
-  const std::string command =
-      "cd '" + cwd.string() + "' && '" RWMI_BINARY "' " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return rwmi_testing::run_rwmi(arguments, cwd);
 }
 
 fs::path fresh_dir(const std::string& name) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tests/support/csv_rows.hpp"
+#include "tests/support/run_command.hpp"
 #include "tests/support/unique_temp_dir.hpp"
 #include "tests/unit/pipelines/study_synthetic.hpp"
 
@@ -23,22 +24,10 @@ using namespace study_testing;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
+using Result = rwmi_testing::CommandResult;
 
 Result rwmi(const std::string& arguments) {
-  const std::string command = "'" RWMI_BINARY "' " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return rwmi_testing::run_command("'" RWMI_BINARY "' " + arguments);
 }
 
 // One realization: a Gaussian band whose variance grows quadratically, then linearly
