@@ -18,7 +18,7 @@ gtest_discover_tests(oscillator_study_full PROPERTIES LABELS full TIMEOUT 3600
   ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" DISCOVERY_TIMEOUT 60)
 
 # `rwmi study pareto` on the LBM cases (issue 15): the tiny sweep in the quick tier (seconds),
-# the --quick sweep in the full tier (minutes).
+# the --quick sweep in the full tier (minutes: the LBM cases, then every case of every method).
 add_executable(pareto_study_quick test_pareto_study.cpp)
 add_executable(pareto_study_full test_pareto_study.cpp)
 target_compile_definitions(pareto_study_full PRIVATE RWMI_PARETO_FULL_TIER=1)

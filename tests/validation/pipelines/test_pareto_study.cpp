@@ -143,6 +143,32 @@ TEST(ParetoStudyFull, QuickLbmSweep) {
   EXPECT_LT(error_of(rows, "lbm_cavity/Re=100 n=128 double trt"), 0.02);
 }
 
+// The --quick sweep of every case of every method (about 2 minutes on 2 threads): each case's
+// best setting meets its validation bound -- 1 % for the LBM cases, the point source, the DEM
+// pairs, the Zick & Homsy array and the Jeffery period (their tests' bounds at the finest
+// quick setting), 8 % for the ten Cate experiment (the settling test's bound) -- and at most
+// the one known coarse ten Cate setting (20 cells, dt factor 1) goes unstable.
+TEST(ParetoStudyFull, QuickSweepOfEveryCase) {
+  const fs::path out = rwmi_testing::unique_temp_dir("rwmi_pareto_all");
+  const auto r = rwmi("study pareto --quick --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::map<std::string, double> best;
+  int not_ok = 0;
+  for (const auto& [key, row] : rows_by_setting(out / "pareto.csv")) {
+    const std::string c = row.at("case");
+    if (row.at("status") != "ok") {
+      ++not_ok;
+      EXPECT_EQ(c, "coupled_ten_cate") << key << ": " << row.at("detail");
+      continue;
+    }
+    const double e = std::stod(row.at("error"));
+    best[c] = best.count(c) ? std::min(best[c], e) : e;
+  }
+  EXPECT_LE(not_ok, 1);
+  ASSERT_EQ(best.size(), 12u);  // 3 LBM, 2 walk, 4 DEM, 3 coupled
+  for (const auto& [c, e] : best) EXPECT_LT(e, c == "coupled_ten_cate" ? 0.08 : 0.01) << c;
+}
+
 #endif
 
 }  // namespace
