@@ -11,6 +11,7 @@
 #include "pipelines/pareto/lbm_reference_cases.hpp"
 #include "pipelines/pareto/pareto_case.hpp"
 #include "pipelines/pareto/pareto_setting_grid.hpp"
+#include "solver/common/error.hpp"
 
 namespace rwmi::pareto {
 namespace {
@@ -18,9 +19,6 @@ namespace {
 using lbm::Collision;
 using lbm::Precision;
 
-double number(const Setting& s, const std::string& name) {
-  return setting_number(s, name);
-}
 Collision collision(const Setting& s) {
   return lbm::parse_collision("collision", setting_text(s, "collision"));
 }
@@ -30,12 +28,6 @@ Precision precision(const Setting& s) {
 
 const std::vector<std::string> kPrecisions = {"double", "float"};
 const std::vector<std::string> kOperators = {"bgk", "trt", "regularized"};
-
-std::string fixed(double v, const char* format) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, v);
-  return text;
-}
 
 // --- Taylor-Green ------------------------------------------------------------------------------
 
@@ -65,15 +57,15 @@ std::vector<Setting> taylor_green_settings(Sweep sweep) {
 
 Outcome run_taylor_green(const Setting& s, int) {
   TaylorGreenSetup setup;
-  setup.n = static_cast<int>(number(s, "n"));
-  setup.tau = number(s, "tau");
+  setup.n = static_cast<int>(setting_number(s, "n"));
+  setup.tau = setting_number(s, "tau");
   setup.collision = collision(s);
   setup.precision = precision(s);
   const double ratio = taylor_green_decay_ratio(setup);
   Outcome o;
   o.stable = std::isfinite(ratio);
   o.error = std::abs(ratio - 1);
-  o.detail = "rate/(2 nu k^2)=" + fixed(ratio, "%.6f");
+  o.detail = "rate/(2 nu k^2)=" + format_printf("%.6f", ratio);
   return o;
 }
 
@@ -107,8 +99,8 @@ std::vector<Setting> poiseuille_settings(Sweep sweep) {
 
 Outcome run_poiseuille(const Setting& s, int) {
   PoiseuilleSetup setup;
-  setup.width = static_cast<int>(number(s, "H"));
-  setup.tau = number(s, "tau");
+  setup.width = static_cast<int>(setting_number(s, "H"));
+  setup.tau = setting_number(s, "tau");
   setup.collision = collision(s);
   setup.precision = precision(s);
   const double nu = (setup.tau - 0.5) / 3;
@@ -118,7 +110,7 @@ Outcome run_poiseuille(const Setting& s, int) {
   o.error = profile_deviation(p, 0.0);  // against the exact parabola: the slip is an error
   o.stable = std::isfinite(o.error);
   const double centre = p.measured[p.measured.size() / 2];
-  o.detail = "u(H/2)/u_max=" + fixed(centre / p.u_max, "%.6f");
+  o.detail = "u(H/2)/u_max=" + format_printf("%.6f", centre / p.u_max);
   return o;
 }
 
@@ -150,8 +142,8 @@ std::vector<Setting> cavity_settings(Sweep sweep) {
 
 Outcome run_cavity(const Setting& s, int) {
   CavitySetup setup;
-  setup.reynolds = static_cast<int>(number(s, "Re"));
-  setup.n = static_cast<int>(number(s, "n"));
+  setup.reynolds = static_cast<int>(setting_number(s, "Re"));
+  setup.n = static_cast<int>(setting_number(s, "n"));
   setup.collision = collision(s);
   setup.precision = precision(s);
   setup.lid = 0.1;  // Mach 0.17
@@ -161,7 +153,7 @@ Outcome run_cavity(const Setting& s, int) {
   Outcome o;
   o.error = cavity_ghia_deviation(setup);
   o.stable = std::isfinite(o.error);
-  o.detail = "tau=" + fixed(0.5 + 3 * setup.lid * setup.n / setup.reynolds, "%.4f");
+  o.detail = "tau=" + format_printf("%.4f", 0.5 + 3 * setup.lid * setup.n / setup.reynolds);
   return o;
 }
 

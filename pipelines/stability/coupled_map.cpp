@@ -18,15 +18,9 @@ namespace {
 using coupling::BounceBack;
 using lbm::Collision;
 
-std::string number(const char* format, double x) {
-  char text[48];
-  std::snprintf(text, sizeof text, format, x);
-  return text;
-}
-
 // "0.5006", "0.51", "1": tau without trailing zeros.
 std::string tau_label(double tau) {
-  return number("%.6g", tau);
+  return format_printf("%.6g", tau);
 }
 
 const StabilityEntry* find(const std::vector<StabilityEntry>& map, double tau, Collision c,
@@ -57,9 +51,10 @@ std::vector<BounceBack> rules_of(const std::vector<StabilityEntry>& map) {
 
 // The cell text of the Markdown table: "0.12 (Re 3.0e+03)", "< 0.005", ">= 0.3".
 std::string table_cell(const StabilityEntry& e, const DrivenSphereSettings& s) {
-  if (e.max_stable_u <= 0.0) return "< " + number("%.3g", s.u_low);
-  const std::string u = number("%.3g", e.max_stable_u);
-  const std::string re = number("%.3g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau));
+  if (e.max_stable_u <= 0.0) return "< " + format_printf("%.3g", s.u_low);
+  const std::string u = format_printf("%.3g", e.max_stable_u);
+  const std::string re =
+      format_printf("%.3g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau));
   return (e.note.empty() ? "" : ">= ") + u + " (Re " + re + ")";
 }
 
@@ -170,11 +165,11 @@ void write_coupled_csv(const std::filesystem::path& path, const std::vector<Stab
   out << kCoupledHeader << '\n';
   for (const StabilityEntry& e : map)
     out << tau_label(e.c.tau) << ',' << lbm::to_string(e.c.collision) << ','
-        << coupling::bounce_back_name(e.c.rule) << ',' << number("%.4g", e.max_stable_u) << ','
-        << number("%.4g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau)) << ','
-        << number("%.4g", e.first_unstable_u) << ',' << number("%.4g", e.drag_ratio) << ','
-        << e.runs << ',' << number("%.3g", e.wall_s) << ',' << s.radius << ',' << s.distance << ','
-        << s.min_steps << ',' << e.note << ',' << e.failure << '\n';
+        << coupling::bounce_back_name(e.c.rule) << ',' << format_printf("%.4g", e.max_stable_u)
+        << ',' << format_printf("%.4g", particle_reynolds(e.max_stable_u, s.radius, e.c.tau)) << ','
+        << format_printf("%.4g", e.first_unstable_u) << ',' << format_printf("%.4g", e.drag_ratio)
+        << ',' << e.runs << ',' << format_printf("%.3g", e.wall_s) << ',' << s.radius << ','
+        << s.distance << ',' << s.min_steps << ',' << e.note << ',' << e.failure << '\n';
   io::write_text_atomically(path, out.str());
 }
 

@@ -30,12 +30,6 @@ double quasi_steady_drag(double u, double radius, double tau) {
   return 0.5 * u * u * M_PI * radius * radius * scene::schiller_naumann_drag(re);
 }
 
-std::string format_ratio(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", x);
-  return text;
-}
-
 }  // namespace
 
 double lattice_viscosity(double tau) {
@@ -80,8 +74,8 @@ DriveOutcome drive_sphere(const DrivenSphereCase& c, double u, const DrivenSpher
   out.drag_ratio = late_drag / late_steps / quasi_steady_drag(u, s.radius, c.tau);
   if (!(std::abs(out.drag_ratio) <= kDragBand)) {
     out.stable = false;
-    out.reason =
-        "drag ratio " + format_ratio(out.drag_ratio) + " outside +-" + format_ratio(kDragBand);
+    out.reason = "drag ratio " + format_printf("%.3g", out.drag_ratio) + " outside +-" +
+                 format_printf("%.3g", kDragBand);
   }
   return out;
 }

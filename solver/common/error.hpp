@@ -45,5 +45,7 @@ class OutputError : public std::runtime_error {
 
 // Formats a double the way error messages and logs show it (shortest round-trip form).
 std::string format_number(double value);
+// One double through a printf conversion ("%.3g", "%.6f"): table cells and labels.
+std::string format_printf(const char* format, double value);
 
 }  // namespace rwmi

@@ -18,20 +18,27 @@ namespace {
 // shipped scene within 20 %.
 constexpr double kMiB = 1024.0 * 1024.0;
 
-void add_memory(ModulePlan& plan, const std::string& what, double bytes) {
-  plan.memory.emplace_back(what, bytes);
-  plan.memory_bytes += bytes;
-}
+// The plan's items as they are estimated, and the part of them a checkpoint serialises.
+struct MemoryTally {
+  ModulePlan& plan;
+  double checkpointed = 0.0;
+  void add(const std::string& what, double bytes, bool in_checkpoint = false) {
+    plan.memory.emplace_back(what, bytes);
+    plan.memory_bytes += bytes;
+    if (in_checkpoint) checkpointed += bytes;
+  }
+};
 
-void estimate_solute_memory(const Scene& scene, ModulePlan& plan) {
+void estimate_solute_memory(const Scene& scene, MemoryTally& tally) {
+  const ModulePlan& plan = tally.plan;
   if (!plan.rwm) return;
   const double particles = static_cast<double>(scene.solute.particle_count());
-  add_memory(plan, "solute particles (x, y, z, id)", 32.0 * particles);
+  tally.add("solute particles (x, y, z, id)", 32.0 * particles, true);
   if (plan.solute_particle_coupling)
-    add_memory(plan, "solute positions at the step's start (solute-body step)", 24.0 * particles);
+    tally.add("solute positions at the step's start (solute-body step)", 24.0 * particles, true);
   if (plan.lbm)
     // sort_by_cell before sampling the lattice velocity: keys, order, one gathered array, ids.
-    add_memory(plan, "solute cell sort (lattice velocity sampling)", 24.0 * particles);
+    tally.add("solute cell sort (lattice velocity sampling)", 24.0 * particles);
   if (scene.output.solute_cloud_enabled) {
     const double k = scene.output.solute_cloud_subsample > 0
                          ? std::min<double>(particles, scene.output.solute_cloud_subsample)
@@ -40,51 +47,53 @@ void estimate_solute_memory(const Scene& scene, ModulePlan& plan) {
     double bytes = k * (12.0 + 8.0 + 16.0 + 20.0);
     if (scene.output.solute_cloud_subsample > 0 && k < particles)
       bytes += particles * 16.0;  // hashes
-    add_memory(plan, "solute particle cloud output", bytes);
+    tally.add("solute particle cloud output", bytes);
   }
 }
 
-void estimate_lattice_memory(const Scene& scene, ModulePlan& plan) {
+void estimate_lattice_memory(const Scene& scene, MemoryTally& tally) {
+  const ModulePlan& plan = tally.plan;
   if (!plan.lbm) return;
   const auto& n = scene.domain.cells;
   const double nodes = static_cast<double>(scene.domain.node_count());
   const auto& c = scene.fluid.lbm;
   const double value = c.precision == lbm::Precision::kFloat ? 4.0 : 8.0;
   const double lattices = c.streaming == lbm::Streaming::kFast ? 1.0 : 2.0;
-  add_memory(plan, "lbm populations (19 per node)", nodes * 19 * value * lattices);
+  tally.add("lbm populations (19 per node)", nodes * 19 * value * lattices, true);
   // SI density + velocity (double) kept by the solver, and the solid flags.
-  add_memory(plan, "lbm density, velocity and flags", nodes * (4 * 8.0 + 1.0));
-  if (plan.rwm) add_memory(plan, "lattice velocity for the walk (float)", nodes * 3 * 4.0);
+  tally.add("lbm density, velocity and flags", nodes * (4 * 8.0 + 1.0));
+  if (plan.rwm) tally.add("lattice velocity for the walk (float)", nodes * 3 * 4.0);
   // Face links: up to 5 per face node, (node, direction, q) 16 bytes, a growing vector.
   const double face_nodes = 2.0 * (double(n[0]) * n[1] + double(n[1]) * n[2] + double(n[0]) * n[2]);
-  add_memory(plan, "lbm boundary links", face_nodes * 5 * 16.0 * 2);
-  if (plan.fluid_particle_coupling) add_memory(plan, "solid map (body id per node)", nodes * 4.0);
+  tally.add("lbm boundary links", face_nodes * 5 * 16.0 * 2);
+  if (plan.fluid_particle_coupling) tally.add("solid map (body id per node)", nodes * 4.0);
 }
 
-void estimate_field_output_memory(const Scene& scene, ModulePlan& plan) {
+void estimate_field_output_memory(const Scene& scene, MemoryTally& tally) {
+  const ModulePlan& plan = tally.plan;
   const double nodes = static_cast<double>(scene.domain.node_count());
   if (plan.bin_concentration)
     // double field + float32 copy for VTK + LZ4 buffer of about the same size.
-    add_memory(plan, "concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
+    tally.add("concentration field and its output copy", nodes * (8.0 + 4.0 + 4.0));
   if (scene.output.write_velocity)
-    add_memory(plan, "velocity field and its output copy",
-               nodes * 3 * (plan.lbm ? 4.0 + 4.0 : 8.0));
+    tally.add("velocity field and its output copy", nodes * 3 * (plan.lbm ? 4.0 + 4.0 : 8.0));
   const int scalars = (scene.output.write_density && plan.lbm ? 1 : 0) +
                       (scene.output.write_solid && plan.fluid_particle_coupling ? 1 : 0);
-  if (scalars > 0) add_memory(plan, "density / solid output copies", nodes * scalars * 8.0);
+  if (scalars > 0) tally.add("density / solid output copies", nodes * scalars * 8.0);
 }
 
-void estimate_body_memory(const Scene& scene, ModulePlan& plan) {
+void estimate_body_memory(const Scene& scene, MemoryTally& tally) {
+  const ModulePlan& plan = tally.plan;
   if (!plan.dem) return;
   const double bodies = static_cast<double>(scene.bodies.initial.size());
   // Rigid-body state and accumulators (~60 doubles), contact history (~12 contacts of ~25
   // doubles), posed cores.
-  add_memory(plan, "metaball particles (DEM state, contact history)", bodies * 3000.0);
+  tally.add("metaball particles (DEM state, contact history)", bodies * 3000.0);
   if (scene.output.bodies_enabled && scene.output.body_surfaces) {
     // Marching-cubes meshes of every body, their VTK copy and the compressed writer buffer:
     // 780 bytes per surface cell squared (measured: 0.19 MiB a body at 16 cells).
     const double cells = scene.output.surface_cells;
-    add_memory(plan, "particle surface output", bodies * cells * cells * 780.0);
+    tally.add("particle surface output", bodies * cells * cells * 780.0);
   }
 }
 
@@ -92,38 +101,33 @@ void estimate_body_memory(const Scene& scene, ModulePlan& plan) {
 // buffers (56 MiB measured, nearly independent of the lattice: the isosurface of a confined
 // solute is small), 0.18 MiB per drawn body surface, the frame buffer; a chart needs its own
 // context (50 MiB alone, 35 MiB more next to the snapshots' one).
-void estimate_rendering_memory(const Scene& scene, ModulePlan& plan) {
+void estimate_rendering_memory(const Scene& scene, MemoryTally& tally) {
+  const ModulePlan& plan = tally.plan;
   const bool snapshots = scene.output.render && scene.output.render_settings.enabled;
   if (snapshots) {
     const double nodes = static_cast<double>(scene.domain.node_count());
     const double bodies = plan.dem ? static_cast<double>(scene.bodies.initial.size()) : 0.0;
     const auto& r = scene.output.render_settings;
-    add_memory(plan, "snapshots (off-screen OpenGL context, isosurface, body surfaces)",
-               56.0 * kMiB + nodes * 4.0 + bodies * 0.18 * kMiB + double(r.width) * r.height * 8.0);
+    tally.add("snapshots (off-screen OpenGL context, isosurface, body surfaces)",
+              56.0 * kMiB + nodes * 4.0 + bodies * 0.18 * kMiB + double(r.width) * r.height * 8.0);
   }
   if (scene.output.boundary_height.enabled)
-    add_memory(plan, "boundary-height chart (off-screen OpenGL context)",
-               (snapshots ? 35.0 : 50.0) * kMiB);
+    tally.add("boundary-height chart (off-screen OpenGL context)",
+              (snapshots ? 35.0 : 50.0) * kMiB);
 }
 
-void estimate_memory(const Scene& scene, ModulePlan& plan) {
-  estimate_solute_memory(scene, plan);
-  estimate_lattice_memory(scene, plan);
-  estimate_field_output_memory(scene, plan);
-  estimate_body_memory(scene, plan);
-  estimate_rendering_memory(scene, plan);
-  if (scene.output.checkpoint.enabled) {
-    // The state is serialised into one buffer before it is written: populations and particles.
-    double state = 0.0;
-    for (const auto& [what, bytes] : plan.memory)
-      if (what.rfind("lbm populations", 0) == 0 || what.rfind("solute particles", 0) == 0 ||
-          what.rfind("solute positions", 0) == 0)
-        state += bytes;
-    add_memory(plan, "checkpoint buffer", state);
-  }
+void estimate_memory(const Scene& scene, MemoryTally& tally) {
+  estimate_solute_memory(scene, tally);
+  estimate_lattice_memory(scene, tally);
+  estimate_field_output_memory(scene, tally);
+  estimate_body_memory(scene, tally);
+  estimate_rendering_memory(scene, tally);
+  // A checkpoint serialises the state into one buffer before writing it: populations and
+  // particles once more.
+  if (scene.output.checkpoint.enabled) tally.add("checkpoint buffer", tally.checkpointed);
   // The program and its shared libraries (VTK, OSMesa, libgomp), thread stacks and allocator
   // slack: the peak resident size of a run whose own data is a few MiB.
-  add_memory(plan, "program and libraries", 84.0 * kMiB);
+  tally.add("program and libraries", 84.0 * kMiB);
 }
 
 std::string yes_no(bool on) {
@@ -151,7 +155,8 @@ ModulePlan make_plan(const Scene& scene) {
   plan.bin_concentration = plan.rwm && scene.output.write_concentration;
   plan.schedule = OutputSchedule(scene.numerics.steps, scene.numerics.dt, scene.output.every_steps,
                                  scene.output.every_time);
-  estimate_memory(scene, plan);
+  MemoryTally tally{plan};
+  estimate_memory(scene, tally);
   return plan;
 }
 
