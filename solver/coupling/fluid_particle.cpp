@@ -124,6 +124,7 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
     fluid_.particle_link_groups().assign(now.size(), {});
     spare_links_.assign(now.size(), {});
     link_evaluations_.assign(now.size(), 0);
+    links_prepared_.assign(now.size(), 0);
   }
   previous_stats_ = stats_;
   stats_ = MappingStats{};
@@ -145,7 +146,7 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
   lap(stats_.refill_s);
   reset_solid_boundary(now, first);
   lap(stats_.reset_s);
-  fluid_.commit_link_groups();
+  hand_over_links();
   lap(stats_.handoff_s);
   stats_.covered = covered_.size();
   stats_.uncovered = uncovered_.size();
@@ -186,6 +187,18 @@ void FluidParticleCoupling::rebuild_links(const BodyKinematics& now, bool first)
                     static_cast<index_t>(todo.size()),
                     [&](index_t m) { build_links(todo[m], now); });
   for (std::size_t b = 0; b < now.size(); ++b) stats_.f_evaluations += link_evaluations_[b];
+}
+
+// Every current link was checked while it was built (build_links; a resting body keeps the
+// links and the flag of its last build), unless one was refused: then the checked commit,
+// which names the bad link.
+void FluidParticleCoupling::hand_over_links() {
+  const bool all_prepared =
+      std::all_of(links_prepared_.begin(), links_prepared_.end(), [](char p) { return p != 0; });
+  if (all_prepared)
+    fluid_.commit_prepared_link_groups();
+  else
+    fluid_.commit_link_groups();
 }
 
 bool FluidParticleCoupling::near_a_change(std::size_t b, const BodyKinematics& now) const {

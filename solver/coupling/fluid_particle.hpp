@@ -153,6 +153,7 @@ class FluidParticleCoupling {
   void compute_bounds();
   void classify_moving(const BodyKinematics& now, bool first);
   void rebuild_links(const BodyKinematics& now, bool first);
+  void hand_over_links();
   bool near_a_change(std::size_t b, const BodyKinematics& now) const;
   void refill_uncovered(const BodyKinematics& now);
   void reset_solid_boundary(const BodyKinematics& now, bool all);
@@ -171,6 +172,9 @@ class FluidParticleCoupling {
   std::vector<std::vector<lbm::BoundaryLink>> spare_links_;
   std::vector<std::vector<NodeTest>> tests_;     // classification buffers, one per body
   std::vector<std::uint64_t> link_evaluations_;  // per body: f evaluations of its last links
+  // Per body: whether every one of its current links was prepared by the lattice as it was
+  // built (char, not bool: written by one thread per body).
+  std::vector<char> links_prepared_;
   std::vector<BodyKinematics> last_;             // the kinematics of the last update (0 or 1)
   std::vector<Transition> covered_, uncovered_;  // this update
   std::vector<std::pair<index_t, std::int32_t>> previous_owner_;  // changed nodes, sorted

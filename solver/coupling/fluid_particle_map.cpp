@@ -255,6 +255,7 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
   links.clear();
   std::size_t match = 0;
   std::uint64_t evaluations = 0;
+  links_prepared_[b] = 1;
   const index_t nx = cells_[0], ny = cells_[1];
   index_t offset[lbm::kQ];  // n - e_d for a node two or more layers inside the lattice
   Vec3 step_body[lbm::kQ];  // dx e_d in the shape frame
@@ -298,6 +299,8 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
       l.second_node = second >= 0 && owner_[second] == -1;
       l.partner = s;  // the lattice needs x_f + e_d and x_f - e_d: known here
       l.minus = second;
+      // Checked and completed by the lattice now, while the record is in cache.
+      if (!fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
       links.push_back(l);
     }
   }

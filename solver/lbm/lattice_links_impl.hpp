@@ -210,15 +210,49 @@ void LatticeSolver<T>::set_link_groups(const std::vector<LinkGroup>& groups) {
   commit_link_groups();
 }
 
-// Checks every particle link (in parallel, then the first bad one is named from the calling
-// thread), completes it, and lays the groups out after the fixed links in one flat order.
 template <class T>
-void LatticeSolver<T>::commit_link_groups() {
+bool LatticeSolver<T>::prepare_particle_link(BoundaryLink& b) const {
+  if (!valid_particle_link(b)) return false;
+  complete_particle_link(b);
+  // Sticky until a checked commit: the kept links of resting bodies are not prepared again.
+  if (b.rule == LinkRule::kVelocityInterpolated &&
+      !prepared_read_moments_.load(std::memory_order_relaxed))
+    prepared_read_moments_.store(true, std::memory_order_relaxed);
+  return true;
+}
+
+// The groups after the fixed links in one flat order.
+template <class T>
+void LatticeSolver<T>::lay_out_particle_groups() {
   const index_t groups = static_cast<index_t>(particle_links_.size());
   particle_offset_.assign(groups + 1, static_cast<index_t>(fixed_links_.size()));
   for (index_t g = 0; g < groups; ++g)
     particle_offset_[g + 1] =
         particle_offset_[g] + static_cast<index_t>(particle_links_[g].links.size());
+}
+
+// The per-step tables of the committed links: moments for the velocity_interpolated rule, and
+// the momentum and torque per group.
+template <class T>
+void LatticeSolver<T>::finish_commit(bool reads_moments) {
+  const index_t groups = static_cast<index_t>(particle_links_.size());
+  moment_nodes_.clear();
+  if (reads_moments) index_moment_nodes();
+  group_momentum_.assign(groups, Vec3::Zero());
+  group_torque_.assign(groups, Vec3::Zero());
+}
+
+template <class T>
+void LatticeSolver<T>::commit_prepared_link_groups() {
+  lay_out_particle_groups();
+  finish_commit(prepared_read_moments_.load(std::memory_order_relaxed));
+}
+
+// Checks every particle link (in parallel, then the first bad one is named from the calling
+// thread), completes it, and lays the groups out after the fixed links in one flat order.
+template <class T>
+void LatticeSolver<T>::commit_link_groups() {
+  lay_out_particle_groups();
   const index_t count = particle_offset_.back() - particle_offset_[0];
   std::atomic<bool> any_bad{false}, reads_moments{false};
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t k0, index_t k1) {
@@ -226,8 +260,7 @@ void LatticeSolver<T>::commit_link_groups() {
     for_particle_links(k0, k1, [&](index_t g, index_t j0, index_t j1) {
       for (index_t j = j0; j < j1 && !bad; ++j) {
         BoundaryLink& b = particle_links_[g].links[j];
-        bad = !valid_particle_link(b);
-        if (!bad) complete_particle_link(b);
+        bad = !prepare_particle_link(b);
         moments = moments || b.rule == LinkRule::kVelocityInterpolated;
       }
     });
@@ -243,10 +276,8 @@ void LatticeSolver<T>::commit_link_groups() {
     commit_link_groups();
     refuse_particle_link(refused);
   }
-  moment_nodes_.clear();
-  if (reads_moments) index_moment_nodes();
-  group_momentum_.assign(groups, Vec3::Zero());
-  group_torque_.assign(groups, Vec3::Zero());
+  prepared_read_moments_ = reads_moments.load();
+  finish_commit(reads_moments);
 }
 
 // The distinct nodes the velocity_interpolated links read (x and x - e_d), each given a row of

@@ -24,6 +24,7 @@
 // (applying them) and lattice_kernels_impl.hpp (the collision and streaming kernels);
 // lattice_solver_{float,double}.cpp instantiate one precision each.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +43,8 @@ class LatticeSolver final : public LbmSolver {
   void set_link_groups(const std::vector<LinkGroup>& groups) override;
   std::vector<LinkGroup>& particle_link_groups() override { return particle_links_; }
   void commit_link_groups() override;
+  bool prepare_particle_link(BoundaryLink& link) const override;
+  void commit_prepared_link_groups() override;
   const std::vector<LinkGroup>& link_groups() const override { return particle_links_; }
   double population(int i, index_t n) const override;
   void set_population(int i, index_t n, double f) override;
@@ -94,6 +97,8 @@ class LatticeSolver final : public LbmSolver {
   template <class Fn>
   void for_particle_links(index_t k0, index_t k1, Fn&& fn) const;
   void index_moment_nodes();
+  void lay_out_particle_groups();
+  void finish_commit(bool reads_moments);
   template <View v>
   void compute_node_moments();
   template <View v>
@@ -151,6 +156,8 @@ class LatticeSolver final : public LbmSolver {
   std::vector<LinkGroup> particle_links_;
   // Flat index of each particle group's first link (after the fixed links), and the total.
   std::vector<index_t> particle_offset_;
+  // Whether a prepared particle link uses velocity_interpolated (prepare_particle_link).
+  mutable std::atomic<bool> prepared_read_moments_{false};
   bool fuse_particle_writes_ = true;  // no anti-bounce-back link (writes_in_gather)
   // velocity_interpolated links: the nodes whose post-collision moments they read (rho, u),
   // computed once per step for all links, and a per-node row index (-1: none) to build it.

@@ -7,21 +7,22 @@
 #include <utility>
 #include <vector>
 
+#include "solver/common/huge_pages.hpp"
 #include "solver/common/parallel.hpp"
 
 namespace rwmi::lbm {
 
 // 64-byte aligned storage whose elements are left uninitialised on resize (so that the first
-// write, the parallel initialisation, places the pages).
+// write, the parallel initialisation, places the pages); arrays of 2 MiB and more on huge pages
+// (huge_pages.hpp: the links' scattered accesses then rarely miss the TLB).
 template <class T>
 struct LineAllocator {
   using value_type = T;
-  static constexpr std::align_val_t kAlign{64};
   LineAllocator() = default;
   template <class U>
   LineAllocator(const LineAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlign); }
+  T* allocate(std::size_t n) { return static_cast<T*>(allocate_large(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { release_large(p, n * sizeof(T)); }
   template <class U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;

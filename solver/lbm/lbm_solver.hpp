@@ -59,6 +59,12 @@ class LbmSolver {
   // clears the particle links). Between the two calls the solver must not step.
   virtual std::vector<LinkGroup>& particle_link_groups() = 0;
   virtual void commit_link_groups() = 0;
+  // A coupling that builds its links in parallel can instead check and complete each one while
+  // it is in cache: prepare_particle_link (thread-safe) returns false for a bad link, and when
+  // every link of every group was prepared and valid, commit_prepared_link_groups lays them out
+  // without another pass over them (after any false: commit_link_groups, which names it).
+  virtual bool prepare_particle_link(BoundaryLink& link) const = 0;
+  virtual void commit_prepared_link_groups() = 0;
   // The particle links as last committed (with the fields the solver fills in).
   virtual const std::vector<LinkGroup>& link_groups() const = 0;
   // link_torque(g) is the angular momentum given to group g about its links' arm origin (the

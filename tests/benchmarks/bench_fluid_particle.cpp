@@ -14,6 +14,7 @@
 // roofline share of the plain step (bench_roofline.hpp).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -117,6 +118,18 @@ void fluid_particle_plain(benchmark::State& state, int threads) {
   set_thread_count(0);
 }
 
+// The median over consecutive step pairs (one even and one odd AA step each) of coupled time /
+// plain time: robust to the load spikes of a shared machine, which hit single steps, where the
+// ratio of the sums is not.
+double median_pair_ratio(const std::vector<double>& plain, const std::vector<double>& coupled) {
+  std::vector<double> ratios;
+  for (std::size_t i = 0; i + 1 < plain.size(); i += 2)
+    ratios.push_back((coupled[i] + coupled[i + 1]) / (plain[i] + plain[i + 1]));
+  if (ratios.empty()) return 0.0;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 // Each iteration times one step of a plain lattice of the same size, then one coupled step
 // (interleaved, so that the ratio holds while the machine's load drifts).
 void fluid_particle_coupled(benchmark::State& state, coupling::BounceBack rule, int threads) {
@@ -141,21 +154,27 @@ void fluid_particle_coupled(benchmark::State& state, coupling::BounceBack rule, 
   double plain = 0, coupled = 0, lattice = 0;
   coupling::MappingStats total;  // of the updates, summed
   long steps = 0;
+  std::vector<double> plain_times, coupled_times;  // per step, for the median ratio
   for (auto _ : state) {
     Stopwatch clock;
     plain_fluid->step();
-    plain += clock.seconds();
+    const double p = clock.seconds();
     clock.restart();
     fluid->step();
     coupling.forces(force, torque);
     lattice += clock.seconds();
     bodies.advance(s++);
     coupling.update(bodies.kin);
-    coupled += clock.seconds();
+    const double c = clock.seconds();
+    plain += p;
+    coupled += c;
+    plain_times.push_back(p);
+    coupled_times.push_back(c);
     total.add(coupling.stats());
     ++steps;
   }
   const double per_step = coupled / steps, plain_step = plain / steps;
+  state.counters["ratio_median [1]"] = median_pair_ratio(plain_times, coupled_times);
   state.counters["ms_per_step [ms]"] = per_step * 1e3;
   state.counters["MLUPS [MLUPS]"] = fluid->node_count() / per_step * 1e-6;
   state.counters["ratio_to_plain [1]"] = per_step / plain_step;

@@ -150,6 +150,41 @@ TEST(MovingWalls, CommittedLinksActAndABadOneClearsThem) {
   EXPECT_TRUE(s->link_momentum().empty());
 }
 
+// The coupling's parallel form: each link prepared as it is built, then committed without the
+// checking pass; the same completed links and the same flow as the checked commit, for the two
+// rules the coupling uses (velocity_interpolated also reads the moments table).
+TEST(MovingWalls, PreparedLinksAreTheCheckedCommitsLinks) {
+  for (LinkRule rule : {LinkRule::kVelocityInterpolated, LinkRule::kInterpolated}) {
+    auto checked = LbmSolver::create(channel(Collision::kTrt, Streaming::kFast));
+    auto prepared = LbmSolver::create(channel(Collision::kTrt, Streaming::kFast));
+    checked->particle_link_groups() = walls(*checked, rule, 0.3, 0.6, Vec3(0.01, 0, 0));
+    checked->commit_link_groups();
+    prepared->particle_link_groups() = walls(*prepared, rule, 0.3, 0.6, Vec3(0.01, 0, 0));
+    for (LinkGroup& g : prepared->particle_link_groups())
+      for (BoundaryLink& l : g.links) ASSERT_TRUE(prepared->prepare_particle_link(l));
+    prepared->commit_prepared_link_groups();
+    const auto &a = checked->link_groups(), &b = prepared->link_groups();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t g = 0; g < a.size(); ++g) {
+      ASSERT_EQ(a[g].links.size(), b[g].links.size());
+      for (std::size_t k = 0; k < a[g].links.size(); ++k) {
+        EXPECT_EQ(a[g].links[k].back, b[g].links[k].back);
+        EXPECT_EQ(a[g].links[k].partner, b[g].links[k].partner);
+        EXPECT_EQ(a[g].links[k].minus, b[g].links[k].minus);
+        EXPECT_EQ(a[g].links[k].moment_node, b[g].links[k].moment_node);
+        EXPECT_EQ(a[g].links[k].moment_back, b[g].links[k].moment_back);
+      }
+    }
+    checked->run(4);
+    prepared->run(4);
+    for (std::size_t g = 0; g < 2; ++g)
+      EXPECT_EQ(checked->link_momentum()[g], prepared->link_momentum()[g]);
+    BoundaryLink bad = b[0].links[0];
+    bad.dir = 19;
+    EXPECT_FALSE(prepared->prepare_particle_link(bad));
+  }
+}
+
 TEST(MovingWalls, BadLinkIsRefusedAndTheOldLinksStay) {
   auto s = LbmSolver::create(channel(Collision::kTrt, Streaming::kFast));
   s->set_link_groups(walls(*s, LinkRule::kInterpolated, 0.3, 0.6, Vec3(0.01, 0, 0)));
