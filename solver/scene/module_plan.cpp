@@ -253,10 +253,9 @@ void describe_solute(const Scene& scene, const Units& units, Lines& out) {
   if (k > 1) {
     out.push_back("        the walk steps every " + std::to_string(k) + " steps (dt_s = " +
                   format_number(scene.numerics.solute_dt()) + " s, numerics.solute_every)");
-    if (scene.bodies.enabled && scene.fluid.model == FlowModel::kLbm)
-      out.push_back(
-          "warning: numerics.solute_every > 1 with bodies moving in the fluid biased the paper "
-          "4 dispersion (sigma -14 % at 2, docs/paper_4.md); use 1 unless checked for this case");
+    if (scene.fluid.model == FlowModel::kLbm)
+      out.push_back("        with the mean lattice velocity of its " + std::to_string(k) +
+                    " steps (docs/paper_4.md)");
   }
 }
 

@@ -155,25 +155,32 @@ void Simulation::step_fluid() {
   // step for the solute stage (the sampler only wraps the solver's arrays).
   if (!scene_.solute.enabled) return;
   sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
-  if (scene_.numerics.solute_every > 1) keep_walk_velocity();
+  if (scene_.numerics.solute_every > 1) keep_walk_velocity();  // every step of the interval
 }
 
 // With numerics.solute_every = k the walk steps from t_m to t_{m+k} on step m + k - 1 with the
-// flow of t_m -- the explicit step of Eq. 9 at dt_s = k dt, as for k = 1: positions, flow and
-// body poses all of t_m. (The flow of a later step sampled at the positions of t_m would see
-// a moving body's surface where it is not yet, or no longer.) The field of t_m is copied here.
+// mean lattice velocity of the k steps of its interval, (u(t_m) + ... + u(t_{m+k-1})) / k, at the
+// positions of t_m, and the body poses of t_m and t_{m+k}: the k steps of the walk at dt summed
+// to first order in the particle displacement (Eq. 9 at dt_s = k dt). Not the field of t_m
+// alone: the fluid state can carry an even/odd oscillation u(t_n) = U + (-1)^n a (on the paper
+// 4 cases at tau = 0.5006 it grows until a is as large as U, most near the bodies), which the
+// walk at dt sums out, while a walk sampling only every k-th field integrates it as a steady
+// drift k a dt per walk step and presses the solute onto the bodies (docs/paper_4.md).
 void Simulation::keep_walk_velocity() {
-  if (step_ % scene_.numerics.solute_every != 0) return;
+  const long long k = scene_.numerics.solute_every;
+  const bool first = step_ % k == 0, last = (step_ + 1) % k == 0;
   const auto& field = std::get<LatticeVelocityFieldF>(sampler_);
   const float* from[3] = {field.ux, field.uy, field.uz};
   const auto n = static_cast<std::size_t>(grid_.n[0]) * grid_.n[1] * grid_.n[2];
+  const float keep = first ? 0.0f : 1.0f, mean = last ? 1.0f / static_cast<float>(k) : 1.0f;
   for (int a = 0; a < 3; ++a) {
     walk_velocity_[a].resize(n);
     float* to = walk_velocity_[a].data();
     const float* src = from[a];
-    for_each_cell(static_cast<index_t>(n), [=](index_t i) { to[i] = src[i]; });
+    for_each_cell(static_cast<index_t>(n),
+                  [=](index_t i) { to[i] = (keep * to[i] + src[i]) * mean; });
   }
-  point_walk_sampler_at_kept_velocity();
+  if (first) point_walk_sampler_at_kept_velocity();
 }
 
 // The walk's sampler: the lattice field's grid and units over the kept copy.
@@ -239,8 +246,8 @@ void Simulation::update_moving_boundaries() {
 }
 
 // With numerics.solute_every = k the walk steps from t_{n+1-k} to t_{n+1} on every k-th step
-// with the flow of t_{n+1-k} (keep_walk_velocity); its random numbers are keyed by the walk's
-// own step index.
+// with the mean flow of its interval (keep_walk_velocity); its random numbers are keyed by the
+// walk's own step index.
 void Simulation::step_solute() {
   const long long k = scene_.numerics.solute_every;
   if ((step_ + 1) % k != 0) return;

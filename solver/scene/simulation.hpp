@@ -115,8 +115,9 @@ class Simulation {
   SoluteDomain domain_;
   NodeGrid grid_;
   VelocitySampler sampler_;
-  // numerics.solute_every > 1 with the LBM: the lattice velocity at the start of the walk's
-  // interval, kept for its step (the kernel's field is rewritten every lattice step).
+  // numerics.solute_every > 1 with the LBM: the lattice velocity summed over the walk's interval
+  // so far, its mean once the interval's last step has run, kept for the walk's step (the
+  // kernel's field is rewritten every lattice step).
   std::array<std::vector<float>, 3> walk_velocity_;
   VelocitySampler walk_sampler_;
   std::unique_ptr<lbm::LbmSolver> fluid_;

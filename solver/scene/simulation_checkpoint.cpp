@@ -152,8 +152,8 @@ void Simulation::restore_state(StateReader& in) {
   restore_walk_interval(in);
 }
 
-// numerics.solute_every = k > 1: inside a walk interval (step not a multiple of k) the poses and
-// the lattice velocity of its start are part of the state.
+// numerics.solute_every = k > 1: inside a walk interval (step not a multiple of k) the poses of
+// its start and the lattice velocity summed over its steps so far are part of the state.
 void Simulation::save_walk_interval(StateWriter& out) const {
   if (step_ % scene_.numerics.solute_every == 0) return;
   for (const Pose& p : poses_before_.pose) out.put(p);

@@ -116,6 +116,70 @@ TEST(Oscillator, SoluteEveryTwoStepsIsTheWalkAtTwiceTheStep) {
   }
 }
 
+// Ten spheres of R = 3 mm shaken along x (Eq. 37) in water at tau = 0.5006 (dx = 1 mm,
+// dt = 2e-4 s, the regime of the paper 4 cases: regularized, Smagorinsky 0.1, linear moving
+// walls): 24 x 24 x 36 nodes, a one-layer solute band at mid-height, 1000 steps.
+json shaken_bed_in_water(long long solute_every) {
+  json s = json::parse(R"({
+    "domain": {"min": [0, 0, 0], "max": [0.024, 0.024, 0.036], "dx": 0.001,
+               "boundaries": {"x": "periodic", "y": "periodic", "z": "reflecting"}},
+    "fluid": {"model": "lbm", "density": 1000, "viscosity": 1e-6,
+              "boundaries": {"z_min": "no_slip", "z_max": "no_slip"}},
+    "particles": {
+      "materials": [{"name": "stone", "density": 2650, "normal_stiffness": 2e4,
+                     "restitution": 0.5, "friction": 0.3}],
+      "gravity": [0, 0, 0],
+      "oscillation": {"amplitude": 3.2, "period": 0.25, "direction": [1, 0, 0]},
+      "fill": [{"count": 10, "shapes": ["ball"], "material": "stone", "seed": 3,
+                "min": [0, 0, 0.002], "max": [0.024, 0.024, 0.034]}],
+      "walls": [{"point": [0, 0, 0.002], "normal": [0, 0, 1]},
+                {"point": [0, 0, 0.034], "normal": [0, 0, -1]}]
+    },
+    "solute": {"diffusion": 2e-9, "mass_per_particle": 1e-9, "seed": 2,
+               "sources": [{"type": "box", "min": [0, 0, 0.0175], "max": [0.024, 0.024, 0.0185],
+                            "count": 20000}]},
+    "output": {"every_steps": 100000},
+    "numerics": {"dt": 2e-4, "steps": 1000, "collision": "regularized", "smagorinsky": 0.1,
+                 "bounce_back": "linear", "dem_dt": 2e-6}
+  })");
+  s["particles"]["shapes"] = rwmi::scene::testing::one_shape("ball", "sphere", 0.003);
+  s["numerics"]["solute_every"] = solute_every;
+  return s;
+}
+
+double band_sigma_z(const SoluteParticles& p) {
+  double mean = 0.0, square = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) mean += p.z[i] / static_cast<double>(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) square += (p.z[i] - mean) * (p.z[i] - mean);
+  return std::sqrt(square / static_cast<double>(p.size()));
+}
+
+// The walk every second step near moving bodies is the walk every step (docs/paper_4.md, "The
+// random walk's step"). In this flow the lattice velocity grows an even/odd oscillation
+// (u(t_n) = U + (-1)^n a, a of the order of U after ~600 steps); a walk with the field of every
+// second step alone integrated it as a steady drift and pressed the solute onto the bodies:
+// 63x the reflections and sigma +18 % here at 1000 steps. With the interval's mean field:
+// reflections within a factor 2 of the walk every step (pure diffusion crosses a wall
+// 1/sqrt(2) as often per unit time with the step sqrt(2 D 2 dt); two seeds of the walk every
+// step differ by 15 %), sigma within 5 % (two seeds: 1.7 %; at 1000 steps the old bias: 18 %).
+TEST(Oscillator, SoluteEveryTwoStepsNearMovingBodiesIsTheWalkEveryStep) {
+  Simulation every(build_scene(shaken_bed_in_water(1), ".")),
+      second(build_scene(shaken_bed_in_water(2), "."));
+  for (long long s = 0; s < every.scene().numerics.steps; ++s) {
+    every.advance();
+    second.advance();
+  }
+  second.check_state();
+  const double reflected_every = static_cast<double>(every.solute_body_stats()->outside_inside);
+  const double reflected_second = static_cast<double>(second.solute_body_stats()->outside_inside);
+  ASSERT_GT(reflected_every, 100.0);  // the bodies do meet the band
+  EXPECT_GT(reflected_second, 0.5 * reflected_every);
+  EXPECT_LT(reflected_second, 2.0 * reflected_every);
+  const double sigma_every = band_sigma_z(every.solutes());
+  EXPECT_NEAR(band_sigma_z(second.solutes()), sigma_every, 0.05 * sigma_every);
+  EXPECT_GT(sigma_every, 1.5 * 0.001 / std::sqrt(12.0));  // the flow did spread the band
+}
+
 TEST(Oscillator, RefusesDispersionWithoutSoluteAndAStepCountTheWalkDoesNotDivide) {
   json no_solute = small_bed();
   no_solute.erase("solute");
