@@ -50,6 +50,15 @@ void MappingStats::add(const MappingStats& o) {
   handoff_s += o.handoff_s;
 }
 
+void average_with_previous(std::vector<Vec3>& now, std::vector<Vec3>& previous) {
+  if (previous.size() != now.size()) previous = now;
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    const Vec3 raw = now[i];
+    now[i] = 0.5 * (raw + previous[i]);
+    previous[i] = raw;
+  }
+}
+
 const char* bounce_back_name(BounceBack rule) {
   switch (rule) {
     case BounceBack::kLinear:

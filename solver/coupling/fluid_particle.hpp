@@ -80,6 +80,16 @@ struct MappingStats {
   void add(const MappingStats& o);
 };
 
+// The hydrodynamic force (or torque) of each body averaged over the last two lattice steps
+// (numerics.hydro_force_average; waLBerla's lbm_mesapd_coupling averages the same way):
+// now <- (now + previous) / 2, previous <- the raw now; an empty `previous` (the first step)
+// takes the raw value. Near tau = 1/2 the non-equilibrium populations change sign every step
+// (factor 1 - 1/tau), so the momentum exchange rings at period 2; a body with little inertia
+// for its surface (a thin stone) answers with a period-2 velocity that feeds the ringing, and
+// the explicit coupling's period-2 mode grows. The two-step mean has no period-2 part
+// (docs/fluid_particle.md, "Averaging the hydrodynamic force").
+void average_with_previous(std::vector<Vec3>& now, std::vector<Vec3>& previous);
+
 class FluidParticleCoupling {
  public:
   // `shapes` (shape-file frame, SI) and `fluid` must outlive the coupling.

@@ -70,7 +70,7 @@ lbm::LbmConfig read_lbm_fluid(const json& value, const DomainConfig& d) {
 void finish_lbm(const json& numerics, Scene& scene) {
   if (scene.fluid.model != FlowModel::kLbm) {
     for (const char* key : {"collision", "trt_magic", "smagorinsky", "precision", "streaming",
-                            "mach_limit", "bounce_back"})
+                            "mach_limit", "bounce_back", "hydro_force_average"})
       if (numerics.is_object() && numerics.contains(key))
         throw InputError(std::string("numerics.") + key, show(numerics.at(key)),
                          "no such key unless fluid.model = \"lbm\" (it sets the fluid solver)");
@@ -87,6 +87,12 @@ void finish_lbm(const json& numerics, Scene& scene) {
     scene.bodies.bounce_back = rule == "ibb"       ? coupling::BounceBack::kVelocityInterpolated
                                : rule == "halfway" ? coupling::BounceBack::kHalfway
                                                    : coupling::BounceBack::kLinear;
+  }
+  if (o.has("hydro_force_average")) {
+    if (!scene.bodies.enabled)
+      throw InputError("numerics.hydro_force_average", show(numerics.at("hydro_force_average")),
+                       "no such key without a particles section (it sets the bodies' forces)");
+    scene.bodies.hydro_force_average = o.boolean_or("hydro_force_average", true);
   }
   if (o.has("collision"))
     c.collision = lbm::parse_collision(

@@ -131,6 +131,9 @@ struct BodiesConfig {
   // With fluid.model = "lbm": the bodies' moving-wall rule (numerics.bounce_back; "linear" by
   // default: the paper's "ibb" is unstable at its own tau = 0.5006, docs/fluid_particle.md).
   coupling::BounceBack bounce_back = coupling::BounceBack::kLinear;
+  // With fluid.model = "lbm": numerics.hydro_force_average -- the DEM is given the mean of the
+  // hydrodynamic force and torque of this lattice step and the last one (docs/fluid_particle.md).
+  bool hydro_force_average = true;
 };
 
 // output.boundary_height: the paper's §3.2 boundary-height measurement (boundary_observer.hpp).

@@ -13,14 +13,14 @@ constexpr long long kMaxParticles = 4000000000LL;  // ids fit, permutations are 
 constexpr long long kMaxSteps = 1000000000000LL;
 
 // Every key of the numerics section (read in scene_parser, its lbm keys in fluid_parser).
-inline const std::vector<std::string> kNumericsKeys = {"dt",          "end_time",
-                                                       "steps",       "threads",
-                                                       "collision",   "trt_magic",
-                                                       "smagorinsky", "precision",
-                                                       "streaming",   "mach_limit",
-                                                       "dem_dt",      "dem_safety",
-                                                       "bounce_back", "dem_max_failed_solves",
-                                                       "solute_every"};
+inline const std::vector<std::string> kNumericsKeys = {"dt",           "end_time",
+                                                       "steps",        "threads",
+                                                       "collision",    "trt_magic",
+                                                       "smagorinsky",  "precision",
+                                                       "streaming",    "mach_limit",
+                                                       "dem_dt",       "dem_safety",
+                                                       "bounce_back",  "dem_max_failed_solves",
+                                                       "solute_every", "hydro_force_average"};
 
 // "x" -> 0, "y" -> 1, "z" -> 2 (the name has been validated against kAxes).
 inline int axis_index(const std::string& name) {

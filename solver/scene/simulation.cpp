@@ -186,10 +186,15 @@ void Simulation::point_walk_sampler_at_kept_velocity() {
 }
 
 // The momentum exchange over each body's links in the step just taken (paper §2.4.3), held as
-// the DEM's external force and torque over all its sub-steps of this step.
+// the DEM's external force and torque over all its sub-steps of this step; with
+// numerics.hydro_force_average the mean of this step's and the last step's.
 void Simulation::apply_hydrodynamic_forces() {
   if (!fluid_bodies_) return;  // a particles section without bodies
   fluid_bodies_->forces(hydro_force_, hydro_torque_);
+  if (scene_.bodies.hydro_force_average) {
+    coupling::average_with_previous(hydro_force_, hydro_force_previous_);
+    coupling::average_with_previous(hydro_torque_, hydro_torque_previous_);
+  }
   dem::RigidBodies& b = dem_->bodies();
   for (std::size_t i = 0; i < b.size(); ++i) {
     b.external_force[i] = hydro_force_[i];

@@ -131,6 +131,9 @@ class Simulation {
   std::unique_ptr<coupling::FluidParticleCoupling> fluid_bodies_;
   FluidBodyTotals fluid_body_totals_;
   std::vector<Vec3> hydro_force_, hydro_torque_;
+  // numerics.hydro_force_average: the raw force and torque of the last lattice step (empty
+  // before the first); checkpointed.
+  std::vector<Vec3> hydro_force_previous_, hydro_torque_previous_;
   coupling::BodyPoses poses_before_;  // at the start of the step (before stage 3)
   coupling::SoluteBodyStats solute_body_stats_;
   std::vector<double> concentration_;

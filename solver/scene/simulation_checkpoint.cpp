@@ -114,6 +114,8 @@ void Simulation::save_state(StateWriter& out) const {
   if (fluid_bodies_) {
     fluid_bodies_->save_state(out);
     put_fluid_body_totals(out, fluid_body_totals_);
+    out.put_vector(hydro_force_previous_);
+    out.put_vector(hydro_torque_previous_);
   }
   put_solutes(out, solutes_);
   put_ledger(out, ledger_);
@@ -141,6 +143,11 @@ void Simulation::restore_state(StateReader& in) {
   if (fluid_bodies_) {
     fluid_bodies_->restore_state(in);
     get_fluid_body_totals(in, fluid_body_totals_);
+    hydro_force_previous_ = in.get_vec3_vector();
+    hydro_torque_previous_ = in.get_vec3_vector();
+    const std::size_t n = hydro_force_previous_.size();
+    if ((n != 0 && n != dem_->bodies().size()) || hydro_torque_previous_.size() != n)
+      in.fail("the previous hydrodynamic forces are not one per body");
   }
   get_solutes(in, solutes_);
   ledger_ = get_ledger(in);

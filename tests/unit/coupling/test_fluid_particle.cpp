@@ -6,7 +6,8 @@
 //     a moving and turning body of shape A crossing a periodic face; and the map matches f >= 1 at
 //     node centres;
 //   - a node inside two touching bodies stays solid when one of them moves away;
-//   - forces are bit-identical between two runs at the same thread count.
+//   - forces are bit-identical between two runs at the same thread count;
+//   - the two-step average of the hydrodynamic force (numerics.hydro_force_average).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -178,6 +179,28 @@ TEST(FluidParticle, ForcesAreDeterministicForAThreadCount) {
   for (std::size_t b = 0; b < 2; ++b) {
     EXPECT_EQ(force[0][b], force[1][b]);
     EXPECT_EQ(torque[0][b], torque[1][b]);
+  }
+}
+
+// The first step passes the raw value; then each step gives (now + previous) / 2 of the raw
+// values: a period-2 alternation about a mean averages to the mean exactly, a linear ramp to
+// its value half a step back.
+TEST(FluidParticle, TwoStepAverageRemovesThePeriodTwoPart) {
+  std::vector<Vec3> previous;
+  const Vec3 mean(1.0, -2.0, 0.5), ring(0.25, 0.75, -1.0);
+  for (int n = 0; n < 6; ++n) {
+    const Vec3 raw = mean + (n % 2 == 0 ? 1.0 : -1.0) * ring;
+    std::vector<Vec3> now = {raw, Vec3(n, 2.0 * n, -n)};
+    average_with_previous(now, previous);
+    ASSERT_EQ(previous.size(), 2u);
+    EXPECT_EQ(previous[0], raw);  // the raw value is kept, not the average
+    if (n == 0) {
+      EXPECT_EQ(now[0], raw);
+      EXPECT_EQ(now[1], Vec3::Zero());
+    } else {
+      EXPECT_EQ(now[0], mean);  // binary fractions: exact
+      EXPECT_EQ(now[1], Vec3(n - 0.5, 2.0 * n - 1.0, 0.5 - n));
+    }
   }
 }
 

@@ -116,6 +116,9 @@ TEST(LbmScene, KeysAreValidated) {
             "numerics.collision");
   EXPECT_EQ(key_of(with("\"steps\": 2000", "\"steps\": 2000, \"mach_limit\": 5")),
             "numerics.mach_limit");
+  // The bodies' force averaging without bodies.
+  EXPECT_EQ(key_of(with("\"steps\": 2000", "\"steps\": 2000, \"hydro_force_average\": true")),
+            "numerics.hydro_force_average");
   // An lbm key in a prescribed-flow scene.
   const std::string constant =
       with("\"model\": \"lbm\", \"viscosity\": 1e-6, \"body_force\": [1.5625e-5, 0, 0]",

@@ -9,3 +9,9 @@ foreach(tier quick full)
   target_compile_definitions(test_fluid_particle_validation_${tier} PRIVATE
     RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The flat stone D on the §4 quick lattice: its spin stays bounded with the averaged
+# hydrodynamic force (numerics.hydro_force_average), and grows without it.
+rwmi_add_test(fluid_particle_validation_thin_stone SOURCES test_thin_stone.cpp
+  DEPS rwmi::scene LABELS quick)
+target_compile_definitions(fluid_particle_validation_thin_stone PRIVATE
+  RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
