@@ -214,7 +214,7 @@ template <class T>
 bool LatticeSolver<T>::prepare_particle_link(BoundaryLink& b) const {
   if (!valid_particle_link(b)) return false;
   complete_particle_link(b);
-  // Sticky until a checked commit: the kept links of resting bodies are not prepared again.
+  // Kept until the next checked commit: the links of resting bodies are not prepared again.
   if (b.rule == LinkRule::kVelocityInterpolated &&
       !prepared_read_moments_.load(std::memory_order_relaxed))
     prepared_read_moments_.store(true, std::memory_order_relaxed);
@@ -254,18 +254,15 @@ template <class T>
 void LatticeSolver<T>::commit_link_groups() {
   lay_out_particle_groups();
   const index_t count = particle_offset_.back() - particle_offset_[0];
-  std::atomic<bool> any_bad{false}, reads_moments{false};
+  prepared_read_moments_ = false;  // set again by the links prepared now
+  std::atomic<bool> any_bad{false};
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t k0, index_t k1) {
-    bool bad = false, moments = false;
+    bool bad = false;
     for_particle_links(k0, k1, [&](index_t g, index_t j0, index_t j1) {
-      for (index_t j = j0; j < j1 && !bad; ++j) {
-        BoundaryLink& b = particle_links_[g].links[j];
-        bad = !prepare_particle_link(b);
-        moments = moments || b.rule == LinkRule::kVelocityInterpolated;
-      }
+      for (index_t j = j0; j < j1 && !bad; ++j)
+        bad = !prepare_particle_link(particle_links_[g].links[j]);
     });
     if (bad) any_bad = true;
-    if (moments) reads_moments = true;
   });
   if (any_bad) {
     BoundaryLink refused;
@@ -276,8 +273,7 @@ void LatticeSolver<T>::commit_link_groups() {
     commit_link_groups();
     refuse_particle_link(refused);
   }
-  prepared_read_moments_ = reads_moments.load();
-  finish_commit(reads_moments);
+  finish_commit(prepared_read_moments_);
 }
 
 // The distinct nodes the velocity_interpolated links read (x and x - e_d), each given a row of

@@ -156,7 +156,8 @@ class LatticeSolver final : public LbmSolver {
   std::vector<LinkGroup> particle_links_;
   // Flat index of each particle group's first link (after the fixed links), and the total.
   std::vector<index_t> particle_offset_;
-  // Whether a prepared particle link uses velocity_interpolated (prepare_particle_link).
+  // Whether a link prepared since the last checked commit uses velocity_interpolated (then
+  // the commit builds the moments table).
   mutable std::atomic<bool> prepared_read_moments_{false};
   bool fuse_particle_writes_ = true;  // no anti-bounce-back link (writes_in_gather)
   // velocity_interpolated links: the nodes whose post-collision moments they read (rho, u),
