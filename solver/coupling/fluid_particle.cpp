@@ -167,19 +167,32 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
 }
 
 // Step 1: the boxes of the bodies that move (all of them the first time) are classified in
-// parallel (reading the owner field only), then applied in body order.
+// parallel, and applied to the owner field as if in body order: at once for the bodies whose
+// tested nodes no other moving body tests, afterwards and serially in body order for the rest
+// (bodies close together), and the changes are gathered in body order.
 void FluidParticleCoupling::classify_moving(const BodyKinematics& now, bool first) {
   std::vector<std::size_t> moving;
   for (std::size_t b = 0; b < now.size(); ++b)
     if (first || now.moves[b]) moving.push_back(b);
   std::vector<std::vector<NodeTest>>& tests = tests_;  // kept: no allocation per update
   if (tests.size() < moving.size()) tests.resize(moving.size());
+  if (logs_.size() < moving.size()) logs_.resize(moving.size());
   std::vector<std::uint64_t> evaluations(moving.size(), 0);
-  for_each_index_if(worth_parallel(moving.size(), previous_stats_.nodes_tested),
-                    static_cast<index_t>(moving.size()),
-                    [&](index_t m) { evaluations[m] = classify_box(moving[m], now, tests[m]); });
+  const bool parallel = worth_parallel(moving.size(), previous_stats_.nodes_tested);
+  const auto count = static_cast<index_t>(moving.size());
+  const std::vector<char> apart = tested_apart(moving, now);
+  for_each_index_if(parallel, count, [&](index_t m) {
+    evaluations[m] = classify_box(moving[m], now, tests[m]);
+    if (apart[m]) apply_classification(moving[m], tests[m], logs_[m]);
+  });
+  for (std::size_t m = 0; m < moving.size(); ++m)
+    if (!apart[m]) apply_classification(moving[m], tests[m], logs_[m]);
   for (std::size_t m = 0; m < moving.size(); ++m) {
-    apply_classification(moving[m], tests[m]);
+    const ClassificationLog& log = logs_[m];
+    previous_owner_.insert(previous_owner_.end(), log.previous_owner.begin(),
+                           log.previous_owner.end());
+    covered_.insert(covered_.end(), log.covered.begin(), log.covered.end());
+    uncovered_.insert(uncovered_.end(), log.uncovered.begin(), log.uncovered.end());
     stats_.nodes_tested += tests[m].size();
     stats_.f_evaluations += evaluations[m];
   }

@@ -140,6 +140,10 @@ class FluidParticleCoupling {
     index_t node;
     std::int32_t body;  // the body that covered or uncovered the node
   };
+  struct ClassificationLog {  // the owner changes one body's tests made
+    std::vector<std::pair<index_t, std::int32_t>> previous_owner;
+    std::vector<Transition> covered, uncovered;
+  };
 
   // Mapping (fluid_particle_map.cpp).
   // Returns the metaball evaluations it took.
@@ -149,7 +153,10 @@ class FluidParticleCoupling {
               std::uint64_t* evaluations = nullptr) const;
   Vec3 node_position(index_t n) const;
   Vec3 nearest_image(const Vec3& x, const Vec3& to) const;
-  void apply_classification(std::size_t b, const std::vector<NodeTest>& tests);
+  void apply_classification(std::size_t b, const std::vector<NodeTest>& tests,
+                            ClassificationLog& log);
+  std::vector<char> tested_apart(const std::vector<std::size_t>& moving,
+                                 const BodyKinematics& now) const;
   void claim_orphans(const BodyKinematics& now);
   index_t step_node(index_t n, int dir, int sign) const;  // n + sign e_dir, -1 outside
   void build_links(std::size_t b, const BodyKinematics& now);
@@ -181,6 +188,7 @@ class FluidParticleCoupling {
   // The last update's links while the new ones are built (swapped buffers).
   std::vector<std::vector<lbm::BoundaryLink>> spare_links_;
   std::vector<std::vector<NodeTest>> tests_;     // classification buffers, one per body
+  std::vector<ClassificationLog> logs_;          // their owner changes, one per body
   std::vector<std::uint64_t> link_evaluations_;  // per body: f evaluations of its last links
   // Per body: whether every one of its current links was prepared by the lattice as it was
   // built (char, not bool: written by one thread per body).

@@ -125,35 +125,73 @@ std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinem
       const index_t row = nx * (wrap_index(j, cells_[1]) + ny * wrap_index(k, cells_[2]));
       for (int i = i0; i <= i1; ++i) {
         const Vec3 x = params_.origin + dx_ * Vec3(i + 0.5, j + 0.5, k + 0.5);
-        out.push_back({wrap_index(i, cells_[0]) + row, covers(b, now, x, &evaluations)});
+        // The radii first in the world frame (no rotation); covers() decides the shell.
+        const double r = (x - spheres[0]).norm();
+        const bool inside = r < bb.inner || (r <= bb.outer && covers(b, now, x, &evaluations));
+        out.push_back({wrap_index(i, cells_[0]) + row, inside});
       }
     }
   return evaluations;
 }
 
-// Serial, in body order: the owner field follows the tests of body b (a node another body
-// owns stays with it), recording every change.
-void FluidParticleCoupling::apply_classification(std::size_t b,
-                                                 const std::vector<NodeTest>& tests) {
+// The owner field follows the tests of body b (a node another body owns stays with it); every
+// change is logged. Bodies whose tests share no node may be applied concurrently.
+void FluidParticleCoupling::apply_classification(std::size_t b, const std::vector<NodeTest>& tests,
+                                                 ClassificationLog& log) {
   const auto id = static_cast<std::int32_t>(b);
   std::vector<index_t>& solid = solid_of_[b];
   solid.clear();
+  log.previous_owner.clear();
+  log.covered.clear();
+  log.uncovered.clear();
   for (const NodeTest& t : tests) {
     std::int32_t& o = owner_[t.node];
     if (t.inside && o == -1) {
-      previous_owner_.emplace_back(t.node, -1);
+      log.previous_owner.emplace_back(t.node, -1);
       o = id;
-      covered_.push_back({t.node, id});
+      log.covered.push_back({t.node, id});
     } else if (!t.inside && o == id) {
-      previous_owner_.emplace_back(t.node, id);
+      log.previous_owner.emplace_back(t.node, id);
       o = -1;
-      uncovered_.push_back({t.node, id});
+      log.uncovered.push_back({t.node, id});
     }
     if (o == id) solid.push_back(t.node);
   }
-  // A periodic box wider than the lattice visits a node twice.
-  std::sort(solid.begin(), solid.end());
+  // A periodic box wider than the lattice visits a node twice; rows that wrap are out of order.
+  if (!std::is_sorted(solid.begin(), solid.end())) std::sort(solid.begin(), solid.end());
   solid.erase(std::unique(solid.begin(), solid.end()), solid.end());
+}
+
+// Per moving body m: whether no other moving body tests any node m tests. The nodes classify_box
+// visits lie within outer + 2 dx of the body's bounding centre now or at the last update, so two
+// bodies are apart when their centres are farther than the sum of those reaches plus their
+// displacements (nearest image). Pairwise: up to kMaxPairwise moving bodies (beyond, all are
+// applied in order), and not when a periodic axis is shorter than two reaches (a node set could
+// meet itself around the torus).
+std::vector<char> FluidParticleCoupling::tested_apart(const std::vector<std::size_t>& moving,
+                                                      const BodyKinematics& now) const {
+  constexpr std::size_t kMaxPairwise = 1024;
+  std::vector<char> apart(moving.size(), 0);
+  if (last_.empty() || moving.size() > kMaxPairwise) return apart;
+  std::vector<Vec3> centre(moving.size());
+  std::vector<double> reach(moving.size());
+  double longest = 0.0;
+  for (std::size_t m = 0; m < moving.size(); ++m) {
+    const std::size_t b = moving[m];
+    const BodyBounds& bb = bounds_[now.shape[b]];
+    centre[m] = now.pose[b].to_world(bb.centre);
+    const Vec3 before = nearest_image(last_[0].pose[b].to_world(bb.centre), centre[m]);
+    reach[m] = bb.outer + 2.0 * dx_ + (before - centre[m]).norm();
+    longest = std::max(longest, reach[m]);
+  }
+  for (int a = 0; a < 3; ++a)
+    if (periodic_[a] && cells_[a] * dx_ <= 4.0 * longest) return apart;
+  std::fill(apart.begin(), apart.end(), 1);
+  for (std::size_t m = 0; m < moving.size(); ++m)
+    for (std::size_t k = m + 1; k < moving.size(); ++k)
+      if ((nearest_image(centre[k], centre[m]) - centre[m]).norm() <= reach[m] + reach[k])
+        apart[m] = apart[k] = 0;
+  return apart;
 }
 
 // A node uncovered by one body may lie inside another (bodies in contact overlap slightly):

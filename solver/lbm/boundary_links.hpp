@@ -34,16 +34,12 @@ enum class LinkRule : std::uint8_t {
   kVelocityInterpolated
 };
 
-struct BoundaryLink {
-  index_t node = 0;                   // fluid node (linear index)
-  int dir = 0;                        // lattice direction from the node into the wall (1..18)
-  double q = 0.5;                     // wall distance along e_dir in units of |e_dir| (0, 1]
+struct BoundaryLink {  // fields ordered to pack (112 bytes): millions are built per second
+  index_t node = 0;    // fluid node (linear index)
+  double q = 0.5;      // wall distance along e_dir in units of |e_dir| (0, 1]
   Vec3 wall_velocity = Vec3::Zero();  // lattice units
-  LinkRule rule = LinkRule::kInterpolated;
-  bool second_node = true;    // whether node - e_dir may serve as the second fluid node (the
-                              // coupling clears it where that node is inside a body)
-  double wall_density = 1.0;  // anti-bounce-back only, lattice units
-  Vec3 arm = Vec3::Zero();    // particle links: wall point minus body centre, lattice units
+  double wall_density = 1.0;          // anti-bounce-back only, lattice units
+  Vec3 arm = Vec3::Zero();            // particle links: wall point minus body centre, lattice units
   // node + e_dir and node - e_dir, when the caller knows them and neither crosses a domain face
   // (-1: the solver computes them).
   index_t partner = -1, minus = -1;
@@ -52,7 +48,12 @@ struct BoundaryLink {
   // moments table it reads.
   index_t back = -1;
   std::int32_t moment_node = -1, moment_back = -1;
+  int dir = 0;  // lattice direction from the node into the wall (1..18)
+  LinkRule rule = LinkRule::kInterpolated;
+  bool second_node = true;  // whether node - e_dir may serve as the second fluid node (the
+                            // coupling clears it where that node is inside a body)
 };
+static_assert(sizeof(BoundaryLink) <= 112, "BoundaryLink grew: it is built per link per step");
 
 // A set of links whose momentum exchange is reported together (one particle, one face).
 struct LinkGroup {

@@ -7,6 +7,8 @@
 //     node centres;
 //   - a node inside two touching bodies stays solid when one of them moves away;
 //   - forces are bit-identical between two runs at the same thread count;
+//   - the classification of many bodies, apart and in close pairs, is the same on 1 and 2
+//     threads;
 //   - the two-step average of the hydrodynamic force (numerics.hydro_force_average).
 #include <gtest/gtest.h>
 
@@ -180,6 +182,60 @@ TEST(FluidParticle, ForcesAreDeterministicForAThreadCount) {
     EXPECT_EQ(force[0][b], force[1][b]);
     EXPECT_EQ(torque[0][b], torque[1][b]);
   }
+}
+
+// Many moving, turning bodies, some far apart and some in close pairs (whose swept boxes
+// overlap, so their classification is applied in body order), on one and on two threads: the
+// same node map and links, bit for bit, every step, and the map matches f >= 1.
+TEST(FluidParticle, ParallelClassificationEqualsOneThread) {
+  const std::vector<Metaball> shapes = shape_a(3.0);
+  const Vec3 sc = shapes[0].bounding_centre();
+  auto bodies_at = [&](int step) {
+    BodyKinematics kin;
+    for (int b = 0; b < 12; ++b) {
+      // Four bodies alone at y = 10 and four close pairs (6 nodes apart in z) at y = 30, all
+      // 20 nodes apart in x and y: 2.5 bounding radii, apart; the pairs' boxes overlap.
+      const bool paired = b >= 4;
+      const int slot = paired ? (b - 4) / 2 : b;
+      const Vec3 base(10.0 + 20.0 * slot, paired ? 30.0 : 10.0, paired && b % 2 ? 19.0 : 13.0);
+      const Vec3 centre = base + step * Vec3(0.31, -0.17, 0.23);
+      const Eigen::Quaterniond q(
+          Eigen::AngleAxisd(0.3 * b + 0.07 * step, Vec3(1, b, 2).normalized()));
+      add_body(kin, centre, q, sc, true);
+    }
+    return kin;
+  };
+  std::unique_ptr<lbm::LbmSolver> fluid[2];
+  std::unique_ptr<FluidParticleCoupling> cp[2];
+  for (int t = 0; t < 2; ++t) {
+    fluid[t] = lbm::LbmSolver::create(box({80, 40, 32}));
+    cp[t] = std::make_unique<FluidParticleCoupling>(shapes, *fluid[t], FluidParticleParams{});
+  }
+  std::uint64_t changes = 0;
+  for (int step = 0; step < 12; ++step) {
+    const BodyKinematics kin = bodies_at(step);
+    for (int t = 0; t < 2; ++t) {
+      const ScopedThreadCount threads(t + 1);
+      cp[t]->update(kin);
+    }
+    ASSERT_EQ(cp[0]->node_owner(), cp[1]->node_owner()) << "step " << step;
+    EXPECT_EQ(cp[0]->stats().covered, cp[1]->stats().covered);
+    EXPECT_EQ(cp[0]->stats().uncovered, cp[1]->stats().uncovered);
+    changes += cp[1]->stats().covered + cp[1]->stats().uncovered;
+    for (std::size_t b = 0; b < kin.size(); ++b) {
+      const auto &x = cp[0]->links()[b].links, &y = cp[1]->links()[b].links;
+      ASSERT_EQ(x.size(), y.size()) << "step " << step << " body " << b;
+      for (std::size_t l = 0; l < x.size(); ++l) {
+        ASSERT_EQ(x[l].node, y[l].node);
+        ASSERT_EQ(x[l].dir, y[l].dir);
+        ASSERT_EQ(x[l].q, y[l].q);
+        ASSERT_EQ(x[l].back, y[l].back);
+      }
+    }
+    ASSERT_EQ(cp[1]->mismatches(kin), 0u) << "step " << step;
+  }
+  EXPECT_LT(shapes[0].bounding_radius(), 8.0);  // the spacing above: apart and close
+  EXPECT_GT(changes, 1000u);                    // 12 bodies swept ~4 nodes each
 }
 
 // The first step passes the raw value; then each step gives (now + previous) / 2 of the raw

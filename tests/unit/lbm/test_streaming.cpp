@@ -11,6 +11,15 @@
 namespace rwmi::lbm {
 namespace {
 
+BoundaryLink moving_link(index_t node, int dir, double q, const Vec3& wall_velocity) {
+  BoundaryLink l;
+  l.node = node;
+  l.dir = dir;
+  l.q = q;
+  l.wall_velocity = wall_velocity;
+  return l;
+}
+
 LbmConfig base_config(Collision op, Precision precision) {
   LbmConfig c;
   c.cells = {9, 6, 7};  // odd and even sizes, x short enough to exercise both row ends
@@ -134,7 +143,8 @@ TEST(Streaming, ParticleLinksAgreeAndReportMomentum) {
     for (int k = 0; k < 7; ++k)
       for (int j = 0; j < 6; ++j)
         for (int d = 1; d < kQ; ++d)
-          if (kE[d][0] == 1) g.links.push_back({s->node_index(4, j, k), d, 0.3, Vec3(0, 0.01, 0)});
+          if (kE[d][0] == 1)
+            g.links.push_back(moving_link(s->node_index(4, j, k), d, 0.3, Vec3(0, 0.01, 0)));
     s->set_link_groups({g});
     s->run(3);
     // The plate drags the fluid along +y, so the fluid pushes the plate towards -y.
@@ -153,7 +163,8 @@ TEST(Streaming, FastEqualsReferenceWithParticleLinks) {
     for (int k = 0; k < 7; ++k)
       for (int d = 1; d < kQ; ++d)
         if (kE[d][1] == 1)
-          g.links.push_back({s[v]->node_index(3, 2, k), d, 0.2 + 0.1 * k, Vec3(0.01, 0, 0.005)});
+          g.links.push_back(
+              moving_link(s[v]->node_index(3, 2, k), d, 0.2 + 0.1 * k, Vec3(0.01, 0, 0.005)));
     s[v]->set_link_groups({g});
     perturb(*s[v]);
   }
