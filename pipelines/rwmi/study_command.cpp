@@ -15,6 +15,7 @@
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/oscillator_runs.hpp"
 #include "pipelines/study/csv_table.hpp"
+#include "pipelines/study/dispersion_fit.hpp"
 #include "pipelines/study/oscillator_analysis.hpp"
 #include "solver/io/csv_series.hpp"
 
@@ -77,15 +78,23 @@ study::OscillatorAnalysisInput analysis_input(const AnalyseArguments& a) {
 // Table 1 on stdout, as in table1.md but one line per shape.
 void print_table(const study::OscillatorAnalysis& r, const std::string& out, bool charts) {
   std::printf("%-8s %8s %8s %8s %8s %9s %12s %10s %10s %8s  %s\n", "shape", "phi", "C_c", "D_ns",
-              "CSF", "A_m", "D_alpha", "K", "U_slip", "solid", "fit range [s]");
+              "CSF", "A_m", "D_alpha", "K", "U_slip", "solid", "fit range [s], slope change");
   for (const auto& row : r.table) {
     const auto& d = row.dispersion;
-    std::printf("%-8s %8.4f %8.4f %8.4f %8.4f %9.3f %12.5g %10.4g %10.4g %8.4f  %.4g-%.4g\n",
-                row.shape.c_str(), row.features.sphericity, row.features.circularity,
-                row.features.dns, row.features.csf, row.features.max_projected_area, d.D_alpha, d.K,
-                d.slip.eq39, d.slip.phi, d.sigma[d.range.fit.first].time,
-                d.sigma[d.range.fit.last].time);
+    std::printf(
+        "%-8s %8.4f %8.4f %8.4f %8.4f %9.3f %12.5g %10.4g %10.4g %8.4f  %.4g-%.4g, %+.0f %%\n",
+        row.shape.c_str(), row.features.sphericity, row.features.circularity, row.features.dns,
+        row.features.csf, row.features.max_projected_area, d.D_alpha, d.K, d.slip.eq39, d.slip.phi,
+        d.sigma[d.range.fit.first].time, d.sigma[d.range.fit.last].time,
+        100.0 * d.range.slope_change);
   }
+  for (const auto& row : r.table)
+    if (study::curving(row.dispersion.range))
+      std::fprintf(stderr,
+                   "warning: %s: sigma^2 still curves over its fit range (slope %+.0f %% from the "
+                   "first half to the second): Eq. 38's K is not yet a dispersion coefficient; "
+                   "run longer\n",
+                   row.shape.c_str(), 100.0 * row.dispersion.range.slope_change);
   std::printf("wrote %s/{table1.csv,table1.md,spearman.csv%s,sigma_<shape>.csv%s}\n", out.c_str(),
               charts ? ",spearman.png" : "", charts ? ",sigma_<shape>.png" : "");
 }

@@ -57,7 +57,15 @@ LinearRange find_linear_range(const std::vector<double>& x, const std::vector<do
     r.fit = fit_line(x, y, s, n - 1);
     if (r.fit.rms <= o.noise_factor * r.noise) break;  // met at the latest by the tail itself
   }
+  const std::size_t middle = (r.fit.first + r.fit.last) / 2;
+  const double early = fit_line(x, y, r.fit.first, middle).slope,
+               late = fit_line(x, y, middle, r.fit.last).slope;
+  r.slope_change = early != 0.0 ? late / early - 1.0 : std::numeric_limits<double>::quiet_NaN();
   return r;
+}
+
+bool curving(const LinearRange& range) {
+  return !(std::abs(range.slope_change) <= kCurvingSlopeChange);
 }
 
 SlipVelocity slip_velocity(const DispersionSeries& d) {

@@ -41,7 +41,19 @@ struct LinearRange {
   LineFit fit;
   double noise = 0.0;  // the tail's rms residual (after the floor) [units of y]
   std::size_t min_window = 0;
+  // Whether the chosen range is straight: the slope of the line through its second half over
+  // that through its first half, minus 1 (0 for a straight σ², 0.5 for σ² ∝ t² on [T, 2T] --
+  // still ballistic, not yet dispersive; NaN when the first half is flat). The rule above
+  // measures the noise on the tail itself, so a tail that is still curving passes it; this
+  // number shows it (kCurvingSlopeChange).
+  double slope_change = 0.0;
 };
+// |slope_change| above which the range is reported as curving: Eq. 38 then gives no dispersion
+// coefficient, only the mean slope of a σ² still bending. A reporting threshold: the ~10 % by
+// which the quick study's K moved with the fit range; a straight σ² with 0.4 % noise changes
+// by < 5 % (test), a σ² ∝ t² by ~15 % over the range the rule picks.
+inline constexpr double kCurvingSlopeChange = 0.1;
+bool curving(const LinearRange& range);  // |slope_change| > kCurvingSlopeChange, or NaN
 LinearRange find_linear_range(const std::vector<double>& x, const std::vector<double>& y,
                               std::size_t first_usable, const LinearRangeOptions& options = {});
 

@@ -56,9 +56,9 @@ void write_table1_csv(const fs::path& path, const std::vector<Table1Row>& table)
         << num(d.K) << ',' << num(d.slip.eq39) << ',' << num(d.slip.time_averaged) << ','
         << num(d.slip.phi) << ',' << num(d.sigma[fit.first].time) << ','
         << num(d.sigma[fit.last].time) << ',' << (fit.last - fit.first + 1) << ','
-        << num(fit.relative_rms) << ',' << num(d.range.noise) << ',' << num(d.offset) << ','
-        << num(d.sigma2_slope) << ',' << num(d.K_time_averaged) << ','
-        << num(d.D_alpha_time_averaged) << ',' << num(d.slip.fluid_amplitude) << ','
+        << num(fit.relative_rms) << ',' << num(d.range.noise) << ',' << num(d.range.slope_change)
+        << ',' << num(d.offset) << ',' << num(d.sigma2_slope) << ',' << num(d.K_time_averaged)
+        << ',' << num(d.D_alpha_time_averaged) << ',' << num(d.slip.fluid_amplitude) << ','
         << num(d.slip.particle_amplitude) << ',' << d.realizations << ',' << optional_cells(r)
         << '\n';
   }
@@ -71,10 +71,12 @@ void write_table1_md(const fs::path& path, const std::vector<Table1Row>& table,
   out << "# Table 1: shape features and dispersion coefficients\n\n"
       << "Ours (features at R = " << fixed(in.feature_radius, "%g")
       << " lattice units; D_alpha = K/(1 - phi), Eq. 40, with U_slip of the simplified Eq. 39) "
-         "and, in parentheses, the paper's Table 1.\n\n"
+         "and, in parentheses, the paper's Table 1. The slope change is that of sigma^2 from the "
+         "first half of the fit range to the second; above 10 % (curving) sigma^2 still bends and "
+         "K is not yet a dispersion coefficient.\n\n"
       << "| shape | phi | C_c | D_ns | CSF | A_m | D_alpha | K | U_slip [m/s] | solid fraction | "
-         "fit range [s] | D_alpha (time-averaged U_slip) |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "fit range [s] | slope change over the range | D_alpha (time-averaged U_slip) |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Table1Row& r : table) {
     const ShapeFeatureRow& f = r.features;
     const DispersionAnalysis& d = r.dispersion;
@@ -93,7 +95,9 @@ void write_table1_md(const fs::path& path, const std::vector<Table1Row>& table,
         << fixed(d.K, "%.4g") << " | " << fixed(d.slip.eq39, "%.3g") << " | "
         << fixed(d.slip.phi, "%.4f") << " | " << fixed(d.sigma[d.range.fit.first].time, "%.4g")
         << "–" << fixed(d.sigma[d.range.fit.last].time, "%.4g") << " | "
-        << fixed(d.D_alpha_time_averaged, "%.4g") << " |\n";
+        << fixed(100.0 * d.range.slope_change, "%+.0f") << " %"
+        << (curving(d.range) ? " (curving)" : "") << " | " << fixed(d.D_alpha_time_averaged, "%.4g")
+        << " |\n";
   }
   io::write_text_atomically(path, out.str());
 }

@@ -22,7 +22,7 @@ inline constexpr const char* kSigmaHeader =
 inline constexpr const char* kTable1Header =
     "shape,sphericity,circularity,dns,csf,max_projected_area,D_alpha,K,U_slip,"
     "U_slip_time_averaged,phi,fit_first_time,fit_last_time,fit_points,fit_relative_rms,"
-    "fit_noise,offset,sigma2_slope,K_time_averaged,D_alpha_time_averaged,"
+    "fit_noise,fit_slope_change,offset,sigma2_slope,K_time_averaged,D_alpha_time_averaged,"
     "fluid_amplitude,particle_amplitude,realizations,paper_sphericity,paper_circularity,"
     "paper_dns,paper_csf,paper_max_projected_area,paper_D_alpha";
 inline constexpr const char* kSpearmanHeader =

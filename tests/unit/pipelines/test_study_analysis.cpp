@@ -136,6 +136,31 @@ TEST(StudyDispersion, LinearRangeStartsAtTheBreak) {
   // A straight line throughout: the fit starts at the first usable point.
   const std::vector<double> line(x.begin(), x.end());
   EXPECT_EQ(find_linear_range(x, line, 3).fit.first, 3u);
+  // The straight ranges are reported straight: slope change 0 exactly, and within the noise
+  // (sd 0.01 on a line of slope 2 over >= 1.3 units per half: slope error ~0.01/(1.3^1.5 sqrt
+  // (n/12)) ~ 0.3 %, so 5 % is > 10 sd).
+  EXPECT_NEAR(exact.slope_change, 0.0, 1e-9);
+  EXPECT_LT(std::abs(noisy.slope_change), 0.05);
+  EXPECT_FALSE(curving(exact));
+  EXPECT_FALSE(curving(noisy));
+}
+
+// sigma^2 = t^2 (ballistic spreading: never linear) passes the range rule, whose noise level
+// is the tail's own curvature (it picks [3.8, 5]), but is reported as curving: each half's slope
+// is 2 t at the mean of its points, so the change is (t_m + b) / (a + t_m) - 1 ~ 0.15.
+TEST(StudyDispersion, QuadraticSigmaSquaredIsReportedCurving) {
+  std::vector<double> x, y;
+  for (int i = 0; i <= 100; ++i) {
+    x.push_back(0.05 * i);
+    y.push_back(x.back() * x.back());
+  }
+  const LinearRange r = find_linear_range(x, y, 0);
+  const double a = x[r.fit.first], b = x[r.fit.last];
+  // The halves share the middle point: slopes exactly 2 x (mean of each half's points).
+  const std::size_t m = (r.fit.first + r.fit.last) / 2;
+  EXPECT_NEAR(r.slope_change, (x[m] + b) / (a + x[m]) - 1.0, 1e-9);
+  EXPECT_GT(r.slope_change, kCurvingSlopeChange) << "range " << a << " to " << b;
+  EXPECT_TRUE(curving(r));
 }
 
 TEST(StudySpearman, HandCheckedTableWithTies) {
