@@ -42,7 +42,7 @@ struct LinearRange {
   double noise = 0.0;  // the tail's rms residual (after the floor) [units of y]
   std::size_t min_window = 0;
   // Whether the chosen range is straight: the slope of the line through its second half over
-  // that through its first half, minus 1 (0 for a straight σ², 0.5 for σ² ∝ t² on [T, 2T] --
+  // that through its first half, minus 1 (0 for a straight σ², 0.4 for σ² ∝ t² on [T, 2T] --
   // still ballistic, not yet dispersive; NaN when the first half is flat). The rule above
   // measures the noise on the tail itself, so a tail that is still curving passes it; this
   // number shows it (kCurvingSlopeChange).

@@ -224,9 +224,8 @@ void FluidParticleCoupling::hand_over_links() {
 }
 
 bool FluidParticleCoupling::near_a_change(std::size_t b, const BodyKinematics& now) const {
-  const BodyBounds& bb = bounds_[now.shape[b]];
-  const Vec3 centre = now.pose[b].to_world(bb.centre);
-  const double reach = bb.outer + 2.0 * dx_;
+  const Vec3 centre = bounding_centre(b, now);
+  const double reach = bounds_[now.shape[b]].outer + 2.0 * dx_;
   auto near = [&](const Transition& t) {
     return (nearest_image(node_position(t.node), centre) - centre).norm() < reach;
   };
@@ -335,7 +334,7 @@ std::uint64_t FluidParticleCoupling::mismatches(const BodyKinematics& now) const
     bool inside = false;
     for (std::size_t b = 0; b < now.size() && !inside; ++b) {
       // f itself, not the radii that classify most nodes: this also checks those bounds.
-      const Vec3 centre = now.pose[b].to_world(bounds_[now.shape[b]].centre);
+      const Vec3 centre = bounding_centre(b, now);
       const Vec3 xb = now.pose[b].to_body(nearest_image(x, centre));
       inside = shapes_[now.shape[b]].value(xb) >= params_.surface_value;
     }

@@ -153,6 +153,8 @@ class FluidParticleCoupling {
               std::uint64_t* evaluations = nullptr) const;
   Vec3 node_position(index_t n) const;
   Vec3 nearest_image(const Vec3& x, const Vec3& to) const;
+  // Body b's bounding-sphere centre (world frame) in the kinematics k.
+  Vec3 bounding_centre(std::size_t b, const BodyKinematics& k) const;
   void apply_classification(std::size_t b, const std::vector<NodeTest>& tests,
                             ClassificationLog& log);
   std::vector<char> tested_apart(const std::vector<std::size_t>& moving,

@@ -55,6 +55,10 @@ Vec3 FluidParticleCoupling::nearest_image(const Vec3& x, const Vec3& to) const {
   return y;
 }
 
+Vec3 FluidParticleCoupling::bounding_centre(std::size_t b, const BodyKinematics& k) const {
+  return k.pose[b].to_world(bounds_[k.shape[b]].centre);
+}
+
 index_t FluidParticleCoupling::step_node(index_t n, int dir, int sign) const {
   const index_t nx = cells_[0], ny = cells_[1];
   int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
@@ -87,10 +91,9 @@ bool FluidParticleCoupling::covers(std::size_t b, const BodyKinematics& now, con
 std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinematics& now,
                                                   std::vector<NodeTest>& out) const {
   const BodyBounds& bb = bounds_[now.shape[b]];
-  Vec3 spheres[2] = {now.pose[b].to_world(bb.centre), Vec3::Zero()};
+  Vec3 spheres[2] = {bounding_centre(b, now), Vec3::Zero()};
   int count = 1;
-  if (!last_.empty())
-    spheres[count++] = nearest_image(last_[0].pose[b].to_world(bb.centre), spheres[0]);
+  if (!last_.empty()) spheres[count++] = nearest_image(bounding_centre(b, last_[0]), spheres[0]);
   Vec3 lo = spheres[0], hi = spheres[0];
   for (int c = 1; c < count; ++c) {
     lo = lo.cwiseMin(spheres[c]);
@@ -178,10 +181,9 @@ std::vector<char> FluidParticleCoupling::tested_apart(const std::vector<std::siz
   double longest = 0.0;
   for (std::size_t m = 0; m < moving.size(); ++m) {
     const std::size_t b = moving[m];
-    const BodyBounds& bb = bounds_[now.shape[b]];
-    centre[m] = now.pose[b].to_world(bb.centre);
-    const Vec3 before = nearest_image(last_[0].pose[b].to_world(bb.centre), centre[m]);
-    reach[m] = bb.outer + 2.0 * dx_ + (before - centre[m]).norm();
+    centre[m] = bounding_centre(b, now);
+    const Vec3 before = nearest_image(bounding_centre(b, last_[0]), centre[m]);
+    reach[m] = bounds_[now.shape[b]].outer + 2.0 * dx_ + (before - centre[m]).norm();
     longest = std::max(longest, reach[m]);
   }
   for (int a = 0; a < 3; ++a)
@@ -203,7 +205,7 @@ void FluidParticleCoupling::claim_orphans(const BodyKinematics& now) {
     const Vec3 x = node_position(t.node);
     int claimed = -1;
     for (std::size_t c = 0; c < now.size() && claimed < 0; ++c) {
-      const Vec3 centre = now.pose[c].to_world(bounds_[now.shape[c]].centre);
+      const Vec3 centre = bounding_centre(c, now);
       if (covers(c, now, nearest_image(x, centre))) claimed = static_cast<int>(c);
     }
     if (claimed < 0) {
