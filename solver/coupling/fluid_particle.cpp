@@ -40,6 +40,7 @@ void MappingStats::add(const MappingStats& o) {
   refill_bounce += o.refill_bounce;
   refill_equilibrium += o.refill_equilibrium;
   links += o.links;
+  links_carried += o.links_carried;
   solid_nodes += o.solid_nodes;
   mass_covered += o.mass_covered;
   mass_refilled += o.mass_refilled;
@@ -133,6 +134,8 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
     fluid_.particle_link_groups().assign(now.size(), {});
     spare_links_.assign(now.size(), {});
     link_evaluations_.assign(now.size(), 0);
+    links_carried_.assign(now.size(), 0);
+    built_early_.assign(now.size(), 0);
     links_prepared_.assign(now.size(), 0);
   }
   previous_stats_ = stats_;
@@ -151,6 +154,9 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
   lap(stats_.classify_s);
   rebuild_links(now, first);
   lap(stats_.links_s);
+  // The links built in the classification loop count as links.
+  stats_.classify_s = std::max(0.0, stats_.classify_s - early_links_s_);
+  stats_.links_s += early_links_s_;
   refill_uncovered(now);
   lap(stats_.refill_s);
   reset_solid_boundary(now, first);
@@ -181,10 +187,26 @@ void FluidParticleCoupling::classify_moving(const BodyKinematics& now, bool firs
   const bool parallel = worth_parallel(moving.size(), previous_stats_.nodes_tested);
   const auto count = static_cast<index_t>(moving.size());
   const std::vector<char> apart = tested_apart(moving, now);
+  // An isolated body's links are built right after its classification, while its part of the
+  // owner field is in this thread's cache: no other body changes a node near it.
+  const std::vector<char> alone = params_.incremental_links ? isolated(moving, apart, now)
+                                                            : std::vector<char>(moving.size(), 0);
+  built_early_.assign(now.size(), 0);
+  std::vector<double> link_seconds(moving.size(), 0.0);
   for_each_index_if(parallel, count, [&](index_t m) {
     evaluations[m] = classify_box(moving[m], now, tests[m]);
     if (apart[m]) apply_classification(moving[m], tests[m], logs_[m]);
+    if (alone[m]) {
+      const Stopwatch clock;
+      build_links(moving[m], now, LinkReuse::kOwnChanges, &logs_[m]);
+      built_early_[moving[m]] = 1;
+      link_seconds[m] = clock.seconds();
+    }
   });
+  // Their share of the loop's wall time: their thread time over the threads that ran it.
+  early_links_s_ = 0.0;
+  for (const double t : link_seconds) early_links_s_ += t;
+  early_links_s_ /= parallel ? std::max(1, thread_count()) : 1;
   for (std::size_t m = 0; m < moving.size(); ++m)
     if (!apart[m]) apply_classification(moving[m], tests[m], logs_[m]);
   for (std::size_t m = 0; m < moving.size(); ++m) {
@@ -204,11 +226,20 @@ void FluidParticleCoupling::classify_moving(const BodyKinematics& now, bool firs
 void FluidParticleCoupling::rebuild_links(const BodyKinematics& now, bool first) {
   std::vector<std::size_t> todo;
   for (std::size_t b = 0; b < now.size(); ++b)
-    if (first || now.moves[b] || near_a_change(b, now)) todo.push_back(b);
+    if (!built_early_[b] && (first || now.moves[b] || near_a_change(b, now))) todo.push_back(b);
+  const bool incremental = params_.incremental_links && !first;
+  if (incremental && !todo.empty()) mark_near_changes(1);
   for_each_index_if(worth_parallel(todo.size(), previous_stats_.links),
-                    static_cast<index_t>(todo.size()),
-                    [&](index_t m) { build_links(todo[m], now); });
-  for (std::size_t b = 0; b < now.size(); ++b) stats_.f_evaluations += link_evaluations_[b];
+                    static_cast<index_t>(todo.size()), [&](index_t m) {
+                      build_links(todo[m], now,
+                                  incremental ? LinkReuse::kMarked : LinkReuse::kNone);
+                    });
+  if (incremental && !todo.empty()) mark_near_changes(0);
+  for (std::size_t b = 0; b < now.size(); ++b) {
+    stats_.f_evaluations += link_evaluations_[b];
+    if (built_early_[b]) stats_.links_carried += links_carried_[b];
+  }
+  for (const std::size_t b : todo) stats_.links_carried += links_carried_[b];
 }
 
 // Every current link was checked while it was built (build_links; a resting body keeps the
@@ -217,10 +248,12 @@ void FluidParticleCoupling::rebuild_links(const BodyKinematics& now, bool first)
 void FluidParticleCoupling::hand_over_links() {
   const bool all_prepared =
       std::all_of(links_prepared_.begin(), links_prepared_.end(), [](char p) { return p != 0; });
-  if (all_prepared)
+  if (all_prepared) {
     fluid_.commit_prepared_link_groups();
-  else
-    fluid_.commit_link_groups();
+  } else {
+    fluid_.commit_link_groups();  // prepares every link, or throws naming the bad one
+    std::fill(links_prepared_.begin(), links_prepared_.end(), 1);
+  }
 }
 
 bool FluidParticleCoupling::near_a_change(std::size_t b, const BodyKinematics& now) const {

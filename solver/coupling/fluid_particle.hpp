@@ -14,7 +14,9 @@
 //      q in (0, 1] from f(x_f + q e_d dx) = c0 (bracketed Newton on the segment from the
 //      linear interpolation of its ends, |f - c0| < 1e-7 c0), the wall velocity u_w = v + w x (x_w
 //      - x_c) and the torque arm x_w - x_c; handed to the lattice (lbm::LinkGroup per body) with
-//      the rule of numerics.bounce_back;
+//      the rule of numerics.bounce_back; a solid node with no owner change within two nodes
+//      keeps its last links with q and the wall motion moved on (incremental_links), and an
+//      isolated body's links are built in the classification loop;
 //   3. refill of the nodes a body uncovered (Eq. 26 where the opposite population came from the
 //      fluid, else the equilibrium of Eq. 27 at the mean density of the fluid neighbours and
 //      u_new = v + w x (x - x_c)); all values computed before any is written;
@@ -44,6 +46,11 @@ struct FluidParticleParams {
   BounceBack rule = BounceBack::kLinear;  // the validated default (docs/fluid_particle.md)
   double surface_value = 1.0;             // c0: the metaball surface f = c0 the fluid sees
   Vec3 origin = Vec3::Zero();             // world position of the lattice's minimum corner [m]
+  // Links of a solid node whose neighbourhood (two nodes each way) no update changed are
+  // carried over from the last build with a new q and wall motion, instead of its 18
+  // neighbours being visited again (false: every node is visited, the reference the tests
+  // compare with; the links are the same bit for bit).
+  bool incremental_links = true;
 };
 
 // The bodies at one instant (SI, world frame), one entry per body.
@@ -69,6 +76,7 @@ struct MappingStats {
   std::uint64_t refill_bounce = 0;       // populations refilled by Eq. 26
   std::uint64_t refill_equilibrium = 0;  // by Eq. 27
   std::uint64_t links = 0;               // all bodies
+  std::uint64_t links_carried = 0;       // of the rebuilt ones, carried over (incremental_links)
   std::uint64_t solid_nodes = 0;         // all bodies
   double mass_covered = 0.0;             // fluid mass that left the fluid with covered nodes
   double mass_refilled = 0.0;            // mass the refilled nodes brought in
@@ -161,7 +169,18 @@ class FluidParticleCoupling {
                                  const BodyKinematics& now) const;
   void claim_orphans(const BodyKinematics& now);
   index_t step_node(index_t n, int dir, int sign) const;  // n + sign e_dir, -1 outside
-  void build_links(std::size_t b, const BodyKinematics& now);
+  // How build_links finds the solid nodes whose links may have changed: none (every solid
+  // node's neighbours are visited), near_change_ (marked around every change of the update),
+  // or the body's own changes (a body that no other body comes near: isolated()).
+  enum class LinkReuse { kNone, kMarked, kOwnChanges };
+  void build_links(std::size_t b, const BodyKinematics& now, LinkReuse reuse,
+                   const ClassificationLog* own = nullptr);
+  // Sets (1) or clears (0) near_change_ within two nodes of every node this update changed.
+  void mark_near_changes(char value);
+  // Per moving body m: apart (tested_apart) and also farther from every resting body than
+  // their reaches: no other body's classification or claim changes a node near it.
+  std::vector<char> isolated(const std::vector<std::size_t>& moving, const std::vector<char>& apart,
+                             const BodyKinematics& now) const;
   // q of the link from a (fluid node) along d (to the solid node, f there = fs), shape frame.
   double wall_fraction(const Metaball& shape, const Vec3& a, const Vec3& d, double fs,
                        std::uint64_t& evaluations) const;
@@ -187,11 +206,19 @@ class FluidParticleCoupling {
   std::vector<BodyBounds> bounds_;  // per shape
   std::vector<std::int32_t> owner_;
   std::vector<std::vector<index_t>> solid_of_;  // per body: its solid nodes
+  // Per node: whether a node within two nodes (each axis) changed owner in this update;
+  // all 0 between updates.
+  std::vector<char> near_change_;
   // The last update's links while the new ones are built (swapped buffers).
   std::vector<std::vector<lbm::BoundaryLink>> spare_links_;
   std::vector<std::vector<NodeTest>> tests_;     // classification buffers, one per body
   std::vector<ClassificationLog> logs_;          // their owner changes, one per body
   std::vector<std::uint64_t> link_evaluations_;  // per body: f evaluations of its last links
+  std::vector<std::uint64_t> links_carried_;     // per body: links its last build carried over
+  // Per body: links built in this update's classification loop (isolated bodies), and that
+  // loop's wall time spent on them [s].
+  std::vector<char> built_early_;
+  double early_links_s_ = 0.0;
   // Per body: whether every one of its current links was prepared by the lattice as it was
   // built (char, not bool: written by one thread per body).
   std::vector<char> links_prepared_;

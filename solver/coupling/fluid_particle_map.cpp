@@ -1,6 +1,7 @@
 // FluidParticleCoupling: mapping the bodies onto the lattice nodes and building their links
 // (fluid_particle.hpp, steps 1 and 2).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "solver/coupling/fluid_particle.hpp"
@@ -30,6 +31,10 @@ std::pair<int, int> node_range(double a, double b, double origin, double dx, int
   }
   return {lo, hi};
 }
+
+// How many nodes ahead a loop over scattered nodes requests their lines (the owner field and
+// the change marks are out of cache after the lattice step).
+constexpr std::size_t kPrefetchNodes = 16;
 
 int wrap_index(int i, int n) {
   const int r = i % n;
@@ -147,7 +152,11 @@ void FluidParticleCoupling::apply_classification(std::size_t b, const std::vecto
   log.previous_owner.clear();
   log.covered.clear();
   log.uncovered.clear();
-  for (const NodeTest& t : tests) {
+  const std::size_t count = tests.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    const NodeTest& t = tests[i];
+    // The owner field is out of cache after the lattice step: its lines are requested ahead.
+    if (i + kPrefetchNodes < count) __builtin_prefetch(&owner_[tests[i + kPrefetchNodes].node], 1);
     std::int32_t& o = owner_[t.node];
     if (t.inside && o == -1) {
       log.previous_owner.emplace_back(t.node, -1);
@@ -194,6 +203,34 @@ std::vector<char> FluidParticleCoupling::tested_apart(const std::vector<std::siz
       if ((nearest_image(centre[k], centre[m]) - centre[m]).norm() <= reach[m] + reach[k])
         apart[m] = apart[k] = 0;
   return apart;
+}
+
+// A resting body changes no node itself, but claim_orphans may give it a node a moving body
+// uncovered (bodies in contact): a moving body apart from the moving ones is isolated when it
+// is also farther from every resting body than its reach (tested_apart) plus the resting
+// body's outer radius + 2 dx.
+std::vector<char> FluidParticleCoupling::isolated(const std::vector<std::size_t>& moving,
+                                                  const std::vector<char>& apart,
+                                                  const BodyKinematics& now) const {
+  std::vector<char> alone = apart;
+  std::vector<std::size_t> resting;
+  for (std::size_t b = 0; b < now.size(); ++b)
+    if (!now.moves[b]) resting.push_back(b);
+  for (std::size_t m = 0; m < moving.size(); ++m) {
+    if (!alone[m]) continue;
+    const std::size_t b = moving[m];
+    const Vec3 centre = bounding_centre(b, now);
+    const Vec3 before = nearest_image(bounding_centre(b, last_[0]), centre);
+    const double reach = bounds_[now.shape[b]].outer + 2.0 * dx_ + (before - centre).norm();
+    for (const std::size_t r : resting) {
+      const Vec3 other = nearest_image(bounding_centre(r, now), centre);
+      if ((other - centre).norm() <= reach + bounds_[now.shape[r]].outer + 2.0 * dx_) {
+        alone[m] = 0;
+        break;
+      }
+    }
+  }
+  return alone;
 }
 
 // A node uncovered by one body may lie inside another (bodies in contact overlap slightly):
@@ -276,11 +313,41 @@ double FluidParticleCoupling::wall_fraction_from(const Metaball& shape, const Ve
                            evaluations);
 }
 
+// A link (x_s, d) depends on the owners of x_s, x_s - e_d and x_s - 2 e_d only (solid, fluid
+// node, second fluid node): where none of the nodes within two of x_s on every axis changed
+// owner since x_s's links were last built, x_s has the same links. Every change of owner in
+// this update is in previous_owner_; a body whose links were not rebuilt at the last update
+// had no change near it then (rebuild_links), so these are all the changes since.
+void FluidParticleCoupling::mark_near_changes(char value) {
+  if (near_change_.size() != owner_.size()) near_change_.assign(owner_.size(), 0);
+  const index_t nx = cells_[0], ny = cells_[1];
+  for (const auto& change : previous_owner_) {
+    const index_t n = change.first;
+    const int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
+                      static_cast<int>(n / (nx * ny))};
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      // A periodic axis shorter than the cube is covered whole.
+      const bool whole = periodic_[a] && cells_[a] <= 5;
+      lo[a] = whole ? 0 : periodic_[a] ? c[a] - 2 : std::max(c[a] - 2, 0);
+      hi[a] = whole ? cells_[a] - 1 : periodic_[a] ? c[a] + 2 : std::min(c[a] + 2, cells_[a] - 1);
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const index_t row = nx * (wrap_index(j, cells_[1]) + ny * wrap_index(k, cells_[2]));
+        for (int i = lo[0]; i <= hi[0]; ++i) near_change_[row + wrap_index(i, cells_[0])] = value;
+      }
+  }
+}
+
 // The links of body b: from every fluid node next to one of its solid nodes, into the body.
 // Solid nodes deeper than the inner radius minus one diagonal have no fluid neighbour; f at a
 // solid node is evaluated once for all its links, and the links' ends are mapped to the shape
-// frame once (the segment is straight in either frame).
-void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now) {
+// frame once (the segment is straight in either frame). With `reuse`, a solid node with no
+// change near it keeps its last links, each with its q moved on by Newton and its wall motion
+// anew -- the same arithmetic as a link found again by the full visit.
+void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now, LinkReuse reuse,
+                                        const ClassificationLog* own) {
   const BodyBounds& bb = bounds_[now.shape[b]];
   const Metaball& shape = shapes_[now.shape[b]];
   const Pose& pose = now.pose[b];
@@ -294,7 +361,7 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
   old.swap(links);
   links.clear();
   std::size_t match = 0;
-  std::uint64_t evaluations = 0;
+  std::uint64_t evaluations = 0, carried = 0;
   links_prepared_[b] = 1;
   const index_t nx = cells_[0], ny = cells_[1];
   index_t offset[lbm::kQ];  // n - e_d for a node two or more layers inside the lattice
@@ -303,7 +370,31 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
     offset[d] = -(lbm::kE[d][0] + nx * (lbm::kE[d][1] + ny * lbm::kE[d][2]));
     step_body[d] = pose.direction_to_body(dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]));
   }
-  for (const index_t s : solid_of_[b]) {
+  // kOwnChanges: the nodes this update changed, all the body's own (its log), as coordinates.
+  std::vector<std::array<int, 3>> changed;
+  if (reuse == LinkReuse::kOwnChanges)
+    for (const auto& change : own->previous_owner) {
+      const index_t n = change.first;
+      changed.push_back({static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
+                         static_cast<int>(n / (nx * ny))});
+    }
+  // Whether a node within two of x_s (each axis, on the torus) changed owner.
+  auto near_own_change = [&](const int(&c)[3]) {
+    for (const auto& x : changed) {
+      bool near = true;
+      for (int a = 0; a < 3 && near; ++a) {
+        const int d = std::abs(c[a] - x[a]);
+        near = (periodic_[a] ? std::min(d, cells_[a] - d) : d) <= 2;
+      }
+      if (near) return true;
+    }
+    return false;
+  };
+  const std::vector<index_t>& solid = solid_of_[b];
+  for (std::size_t k = 0; k < solid.size(); ++k) {
+    const index_t s = solid[k];
+    if (reuse == LinkReuse::kMarked && k + kPrefetchNodes < solid.size())
+      __builtin_prefetch(&near_change_[solid[k + kPrefetchNodes]]);
     const index_t row = s / nx;  // the coordinates once, for the position and the offsets
     const int c[3] = {static_cast<int>(s - row * nx), static_cast<int>(row % ny),
                       static_cast<int>(row / ny)};
@@ -311,6 +402,31 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
         nearest_image(params_.origin + dx_ * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5), centre);
     if ((xs - centre).norm() < deep) continue;
     const Vec3 xs_body = pose.to_body(xs);
+    // q, the wall velocity and the torque arm of link l from x_s, from the q it had (`start`,
+    // an existing link) or from f at x_s (fs, a new one). A carried link was checked and
+    // completed by the lattice when it was built (or by a checked commit since), and only q and
+    // the wall motion change (q stays in (0, 1]): it is not prepared again.
+    auto place = [&](lbm::BoundaryLink& l, bool existed, double start, double fs, bool kept) {
+      const int d = l.dir;
+      const Vec3 from = xs_body - step_body[d];
+      l.q = existed ? wall_fraction_from(shape, from, step_body[d], start, evaluations)
+                    : wall_fraction(shape, from, step_body[d], fs, evaluations);
+      const Vec3 xw = xs - (1.0 - l.q) * dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]);
+      l.wall_velocity = to_lattice_velocity_ * now.point_velocity(b, xw);
+      l.arm = (xw - now.centre[b]) / dx_;
+      // Checked and completed by the lattice now, while the record is in cache.
+      if (!kept && !fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
+      links.push_back(l);
+    };
+    const bool unchanged = reuse == LinkReuse::kMarked       ? !near_change_[s]
+                           : reuse == LinkReuse::kOwnChanges ? !near_own_change(c)
+                                                             : false;
+    if (unchanged) {  // the links of the last build, moved on
+      while (match < old.size() && old[match].partner < s) ++match;
+      for (; match < old.size() && old[match].partner == s; ++match, ++carried)
+        place(old[match], true, old[match].q, 0.0, true);
+      continue;
+    }
     bool interior = true;  // then x_s - e_d and x_s - 2 e_d are plain offsets
     for (int a = 0; a < 3; ++a) interior = interior && c[a] >= 2 && c[a] < cells_[a] - 2;
     double fs = -1.0;  // f at x_s, evaluated for the first new link
@@ -328,23 +444,16 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
       lbm::BoundaryLink l;
       l.node = f;
       l.dir = d;
-      const Vec3 from = xs_body - step_body[d];
-      l.q = existed ? wall_fraction_from(shape, from, step_body[d], old[match].q, evaluations)
-                    : wall_fraction(shape, from, step_body[d], fs, evaluations);
-      const Vec3 xw = xs - (1.0 - l.q) * dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]);
-      l.wall_velocity = to_lattice_velocity_ * now.point_velocity(b, xw);
-      l.arm = (xw - now.centre[b]) / dx_;
       l.rule = rule;
       const index_t second = interior ? f + offset[d] : step_node(f, d, -1);
       l.second_node = second >= 0 && owner_[second] == -1;
       l.partner = s;  // the lattice needs x_f + e_d and x_f - e_d: known here
       l.minus = second;
-      // Checked and completed by the lattice now, while the record is in cache.
-      if (!fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
-      links.push_back(l);
+      place(l, existed, existed ? old[match].q : 0.0, fs, false);
     }
   }
   link_evaluations_[b] = evaluations;
+  links_carried_[b] = carried;
 }
 
 }  // namespace rwmi::coupling

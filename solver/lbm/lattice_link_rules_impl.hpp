@@ -14,6 +14,10 @@ namespace rwmi::lbm {
 
 // ---------------------------------------------------------------- applying links
 
+// How many links ahead the gather requests a particle link's lattice slots (gather_links):
+// about a memory latency's worth of link work (12 and 32 measured alike).
+constexpr index_t kPrefetchLinks = 12;
+
 template <class T>
 template <typename LatticeSolver<T>::View v>
 void LatticeSolver<T>::compute_node_moments() {
@@ -157,13 +161,36 @@ void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& s
   for (index_t l = l0; l < std::min(l1, fixed); ++l)
     gather_link<v>(fixed_links_[l], l, fixed_links_[l].group, sum);
   if (l1 <= fixed) return;
-  for_particle_links(std::max(l0, fixed) - fixed, l1 - fixed,
-                     [&](index_t g, index_t j0, index_t j1) {
-                       const auto& list = particle_links_[g].links;
-                       const index_t l = particle_offset_[g];
-                       const int group = detail::kFirstParticleGroup + static_cast<int>(g);
-                       for (index_t j = j0; j < j1; ++j) gather_link<v>(list[j], l + j, group, sum);
-                     });
+  // The slots a particle link will touch, requested kPrefetchLinks links ahead of its gather:
+  // after the kernel's sweep of the whole lattice they are out of cache, and the gather's loads
+  // are scattered over the 19 population arrays (measured: the link rule waited on its first
+  // load more than half its time). f_d^* and the wall-side reset share one slot; the incoming
+  // slot; the second population of the interpolated rule (f_d^*(x - e_d) for q < 1/2, else
+  // f_opp(d)^*(x)). Written in the loop itself: GCC deletes calls of a function (or lambda) that
+  // only prefetches, as if it had no effect.
+  const T* a = a_.data();
+  constexpr bool even = v == View::kAaEven, fused = v != View::kReference;
+  for_particle_links(
+      std::max(l0, fixed) - fixed, l1 - fixed, [&](index_t g, index_t j0, index_t j1) {
+        const auto& list = particle_links_[g].links;
+        const index_t l = particle_offset_[g];
+        const int group = detail::kFirstParticleGroup + static_cast<int>(g);
+        for (index_t j = j0; j < j1; ++j) {
+          if (fused && j + kPrefetchLinks < j1) {
+            const BoundaryLink& k = list[j + kPrefetchLinks];
+            const index_t d = k.dir, o = kOpp[d];
+            const index_t own = even ? o * stride_ + k.node : d * stride_ + k.partner;
+            const index_t in = even ? d * stride_ + k.partner : o * stride_ + k.node;
+            const index_t second = k.q < 0.5
+                                       ? (even ? o * stride_ + k.back : d * stride_ + k.node)
+                                       : (even ? d * stride_ + k.node : o * stride_ + k.minus);
+            __builtin_prefetch(a + own, 1);
+            __builtin_prefetch(a + in, 1);
+            if (k.back >= 0 || k.q >= 0.5) __builtin_prefetch(a + second);
+          }
+          gather_link<v>(list[j], l + j, group, sum);
+        }
+      });
 }
 
 // Link l's incoming value and slot, and its momentum exchange (Wen et al. 2014):

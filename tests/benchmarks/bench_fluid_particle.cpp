@@ -186,6 +186,7 @@ void fluid_particle_coupled(benchmark::State& state, coupling::BounceBack rule, 
   state.counters["reset_ms [ms]"] = total.reset_s / steps * 1e3;
   state.counters["handoff_ms [ms]"] = total.handoff_s / steps * 1e3;
   state.counters["links [1]"] = static_cast<double>(total.links) / steps;
+  state.counters["links_carried [1]"] = static_cast<double>(total.links_carried) / steps;
   state.counters["f_evaluations [1]"] = static_cast<double>(total.f_evaluations) / steps;
   state.counters["nodes_tested [1]"] = static_cast<double>(total.nodes_tested) / steps;
   set_thread_count(0);

@@ -9,6 +9,7 @@
 //   - forces are bit-identical between two runs at the same thread count;
 //   - the classification of many bodies, apart and in close pairs, is the same on 1 and 2
 //     threads;
+//   - links carried over where nothing changed nearby equal the full visit of every solid node;
 //   - the two-step average of the hydrodynamic force (numerics.hydro_force_average).
 #include <gtest/gtest.h>
 
@@ -236,6 +237,80 @@ TEST(FluidParticle, ParallelClassificationEqualsOneThread) {
   }
   EXPECT_LT(shapes[0].bounding_radius(), 8.0);  // the spacing above: apart and close
   EXPECT_GT(changes, 1000u);                    // 12 bodies swept ~4 nodes each
+}
+
+// Links carried over where no owner changed within two nodes (incremental_links; an isolated
+// body's built in the classification loop from its own changes) against the reference that
+// visits every solid node's 18 neighbours: moving, turning bodies of shape A, isolated and in
+// close pairs, two of them crossing a periodic face, and one at rest next to a moving one
+// (rebuilt when a change comes near it): the same links, bit for bit (node, dir, q, wall
+// velocity, arm, second node), and the same metaball evaluations, every step.
+TEST(FluidParticle, IncrementalLinksEqualTheFullVisit) {
+  std::vector<Metaball> shapes = shape_a(3.0);
+  // A dumbbell with a waist about one node deep (f = 1.24 at its middle): its concave surface
+  // has fluid nodes between two solid ones, where a change two nodes away matters.
+  shapes.push_back(Metaball({Vec3(-2.2, 0.0, 0.0), Vec3(2.2, 0.0, 0.0)}, {3.0, 3.0}));
+  const Vec3 sc = shapes[0].bounding_centre();
+  auto bodies_at = [&](int step) {
+    BodyKinematics kin;
+    for (int b = 0; b < 9; ++b) {
+      const bool paired = b >= 4 && b < 8;
+      const int slot = paired ? (b - 4) / 2 : b;
+      Vec3 base(10.0 + 20.0 * slot, paired ? 30.0 : 10.0, paired && b % 2 ? 19.0 : 13.0);
+      if (b == 0) base.x() = 0.6;                 // crosses the periodic face x = 0
+      if (b == 3) base.y() = 39.4;                // and y = 40
+      if (b == 8) base = Vec3(50.0, 30.0, 25.5);  // at rest, next to the pair at x = 50
+      // The speeds of the paper's cases (a few hundredths of a node per step), and one body
+      // ten times faster.
+      const Vec3 drift = b == 0   ? Vec3(-0.05, 0.01, 0.0)
+                         : b == 3 ? Vec3(0.0, 0.04, 0.01)
+                         : b == 5 ? Vec3(0.31, -0.17, 0.23)
+                                  : Vec3(0.031, -0.017, 0.023);
+      const Vec3 centre = base + (b == 8 ? 0 : step) * drift;
+      const Eigen::Quaterniond q(
+          Eigen::AngleAxisd(0.3 * b + (b == 8 ? 0.0 : 0.004 * step), Vec3(1, b, 2).normalized()));
+      const bool dumbbell = b == 1 || b == 2;  // alone, turning faster
+      const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.05 * step, Vec3(0.3, 1, 0.5).normalized()));
+      add_body(kin, centre, dumbbell ? turn * q : q, dumbbell ? Vec3::Zero() : sc, b != 8);
+      if (dumbbell) kin.shape.back() = 1;
+    }
+    return kin;
+  };
+  std::unique_ptr<lbm::LbmSolver> fluid[2];
+  std::unique_ptr<FluidParticleCoupling> cp[2];
+  for (int t = 0; t < 2; ++t) {
+    FluidParticleParams params;
+    params.incremental_links = t == 1;
+    fluid[t] = lbm::LbmSolver::create(box({80, 40, 32}));
+    cp[t] = std::make_unique<FluidParticleCoupling>(shapes, *fluid[t], params);
+  }
+  std::uint64_t carried = 0, links = 0;
+  for (int step = 0; step < 14; ++step) {
+    const BodyKinematics kin = bodies_at(step);
+    for (int t = 0; t < 2; ++t) cp[t]->update(kin);
+    ASSERT_EQ(cp[0]->node_owner(), cp[1]->node_owner()) << "step " << step;
+    EXPECT_EQ(cp[0]->stats().f_evaluations, cp[1]->stats().f_evaluations) << "step " << step;
+    EXPECT_EQ(cp[0]->stats().links_carried, 0u);
+    carried += cp[1]->stats().links_carried;
+    links += cp[1]->stats().links;
+    for (std::size_t b = 0; b < kin.size(); ++b) {
+      const auto &x = cp[0]->links()[b].links, &y = cp[1]->links()[b].links;
+      ASSERT_EQ(x.size(), y.size()) << "step " << step << " body " << b;
+      for (std::size_t l = 0; l < x.size(); ++l) {
+        ASSERT_EQ(x[l].node, y[l].node) << "step " << step << " body " << b << " link " << l;
+        ASSERT_EQ(x[l].dir, y[l].dir);
+        ASSERT_EQ(x[l].q, y[l].q);
+        ASSERT_EQ(x[l].wall_velocity, y[l].wall_velocity);
+        ASSERT_EQ(x[l].arm, y[l].arm);
+        ASSERT_EQ(x[l].back, y[l].back);
+        ASSERT_EQ(x[l].second_node, y[l].second_node);
+      }
+    }
+    ASSERT_EQ(cp[1]->mismatches(kin), 0u) << "step " << step;
+  }
+  // Both paths taken: most links carried over, and the rest found by the full visit.
+  EXPECT_GT(carried, links / 4);
+  EXPECT_LT(carried, links);
 }
 
 // The first step passes the raw value; then each step gives (now + previous) / 2 of the raw
