@@ -134,8 +134,6 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
     fluid_.particle_link_groups().assign(now.size(), {});
     spare_links_.assign(now.size(), {});
     link_evaluations_.assign(now.size(), 0);
-    links_carried_.assign(now.size(), 0);
-    built_early_.assign(now.size(), 0);
     links_prepared_.assign(now.size(), 0);
   }
   previous_stats_ = stats_;
@@ -192,6 +190,7 @@ void FluidParticleCoupling::classify_moving(const BodyKinematics& now, bool firs
   const std::vector<char> alone = params_.incremental_links ? isolated(moving, apart, now)
                                                             : std::vector<char>(moving.size(), 0);
   built_early_.assign(now.size(), 0);
+  links_carried_.assign(now.size(), 0);
   std::vector<double> link_seconds(moving.size(), 0.0);
   for_each_index_if(parallel, count, [&](index_t m) {
     evaluations[m] = classify_box(moving[m], now, tests[m]);
@@ -237,9 +236,8 @@ void FluidParticleCoupling::rebuild_links(const BodyKinematics& now, bool first)
   if (incremental && !todo.empty()) mark_near_changes(0);
   for (std::size_t b = 0; b < now.size(); ++b) {
     stats_.f_evaluations += link_evaluations_[b];
-    if (built_early_[b]) stats_.links_carried += links_carried_[b];
+    stats_.links_carried += links_carried_[b];
   }
-  for (const std::size_t b : todo) stats_.links_carried += links_carried_[b];
 }
 
 // Every current link was checked while it was built (build_links; a resting body keeps the

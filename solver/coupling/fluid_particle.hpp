@@ -159,12 +159,15 @@ class FluidParticleCoupling {
                              std::vector<NodeTest>& out) const;
   bool covers(std::size_t b, const BodyKinematics& now, const Vec3& x,
               std::uint64_t* evaluations = nullptr) const;
-  Vec3 node_position(index_t n) const;
+  std::array<int, 3> node_coordinates(index_t n) const;  // (i, j, k) of node n
+  Vec3 node_position(index_t n) const;                   // its centre, world frame [m]
+  Vec3 node_position(const std::array<int, 3>& c) const;
   Vec3 nearest_image(const Vec3& x, const Vec3& to) const;
   // Body b's bounding-sphere centre (world frame) in the kinematics k.
   Vec3 bounding_centre(std::size_t b, const BodyKinematics& k) const;
   void apply_classification(std::size_t b, const std::vector<NodeTest>& tests,
                             ClassificationLog& log);
+  double test_reach(std::size_t b, const BodyKinematics& now) const;  // needs last_
   std::vector<char> tested_apart(const std::vector<std::size_t>& moving,
                                  const BodyKinematics& now) const;
   void claim_orphans(const BodyKinematics& now);
@@ -214,7 +217,7 @@ class FluidParticleCoupling {
   std::vector<std::vector<NodeTest>> tests_;     // classification buffers, one per body
   std::vector<ClassificationLog> logs_;          // their owner changes, one per body
   std::vector<std::uint64_t> link_evaluations_;  // per body: f evaluations of its last links
-  std::vector<std::uint64_t> links_carried_;     // per body: links its last build carried over
+  std::vector<std::uint64_t> links_carried_;     // per body: links carried in this update
   // Per body: links built in this update's classification loop (isolated bodies), and that
   // loop's wall time spent on them [s].
   std::vector<char> built_early_;

@@ -78,8 +78,6 @@ void FluidParticleCoupling::restore_state(StateReader& in) {
   spare_links_.assign(bodies, {});
   // Not saved: the restored links are checked when next handed over, whatever their flag was.
   links_prepared_.assign(bodies, 0);
-  links_carried_.assign(bodies, 0);
-  built_early_.assign(bodies, 0);
   const std::size_t updates = in.get_length(8);
   if (updates > 1) in.fail("more than one last mapping");
   last_.clear();

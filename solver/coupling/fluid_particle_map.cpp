@@ -43,11 +43,18 @@ int wrap_index(int i, int n) {
 
 }  // namespace
 
+std::array<int, 3> FluidParticleCoupling::node_coordinates(index_t n) const {
+  const index_t row = n / cells_[0];
+  return {static_cast<int>(n - row * cells_[0]), static_cast<int>(row % cells_[1]),
+          static_cast<int>(row / cells_[1])};
+}
+
+Vec3 FluidParticleCoupling::node_position(const std::array<int, 3>& c) const {
+  return params_.origin + dx_ * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
+}
+
 Vec3 FluidParticleCoupling::node_position(index_t n) const {
-  const index_t nx = cells_[0], ny = cells_[1];
-  const Vec3 c(static_cast<double>(n % nx), static_cast<double>((n / nx) % ny),
-               static_cast<double>(n / (nx * ny)));
-  return params_.origin + dx_ * (c + Vec3::Constant(0.5));
+  return node_position(node_coordinates(n));
 }
 
 Vec3 FluidParticleCoupling::nearest_image(const Vec3& x, const Vec3& to) const {
@@ -66,8 +73,7 @@ Vec3 FluidParticleCoupling::bounding_centre(std::size_t b, const BodyKinematics&
 
 index_t FluidParticleCoupling::step_node(index_t n, int dir, int sign) const {
   const index_t nx = cells_[0], ny = cells_[1];
-  int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
-              static_cast<int>(n / (nx * ny))};
+  std::array<int, 3> c = node_coordinates(n);
   for (int a = 0; a < 3; ++a) {
     c[a] += sign * lbm::kE[dir][a];
     if (c[a] < 0 || c[a] >= cells_[a]) {
@@ -174,6 +180,14 @@ void FluidParticleCoupling::apply_classification(std::size_t b, const std::vecto
   solid.erase(std::unique(solid.begin(), solid.end()), solid.end());
 }
 
+// How far from moving body b's bounding centre classify_box tests nodes: its outer radius
+// + 2 dx + its displacement since the last update (nearest image).
+double FluidParticleCoupling::test_reach(std::size_t b, const BodyKinematics& now) const {
+  const Vec3 centre = bounding_centre(b, now);
+  const Vec3 before = nearest_image(bounding_centre(b, last_[0]), centre);
+  return bounds_[now.shape[b]].outer + 2.0 * dx_ + (before - centre).norm();
+}
+
 // Per moving body m: whether no other moving body tests any node m tests. The nodes classify_box
 // visits lie within outer + 2 dx of the body's bounding centre now or at the last update, so two
 // bodies are apart when their centres are farther than the sum of those reaches plus their
@@ -189,10 +203,8 @@ std::vector<char> FluidParticleCoupling::tested_apart(const std::vector<std::siz
   std::vector<double> reach(moving.size());
   double longest = 0.0;
   for (std::size_t m = 0; m < moving.size(); ++m) {
-    const std::size_t b = moving[m];
-    centre[m] = bounding_centre(b, now);
-    const Vec3 before = nearest_image(bounding_centre(b, last_[0]), centre[m]);
-    reach[m] = bounds_[now.shape[b]].outer + 2.0 * dx_ + (before - centre[m]).norm();
+    centre[m] = bounding_centre(moving[m], now);
+    reach[m] = test_reach(moving[m], now);
     longest = std::max(longest, reach[m]);
   }
   for (int a = 0; a < 3; ++a)
@@ -218,10 +230,8 @@ std::vector<char> FluidParticleCoupling::isolated(const std::vector<std::size_t>
     if (!now.moves[b]) resting.push_back(b);
   for (std::size_t m = 0; m < moving.size(); ++m) {
     if (!alone[m]) continue;
-    const std::size_t b = moving[m];
-    const Vec3 centre = bounding_centre(b, now);
-    const Vec3 before = nearest_image(bounding_centre(b, last_[0]), centre);
-    const double reach = bounds_[now.shape[b]].outer + 2.0 * dx_ + (before - centre).norm();
+    const Vec3 centre = bounding_centre(moving[m], now);
+    const double reach = test_reach(moving[m], now);
     for (const std::size_t r : resting) {
       const Vec3 other = nearest_image(bounding_centre(r, now), centre);
       if ((other - centre).norm() <= reach + bounds_[now.shape[r]].outer + 2.0 * dx_) {
@@ -322,9 +332,7 @@ void FluidParticleCoupling::mark_near_changes(char value) {
   if (near_change_.size() != owner_.size()) near_change_.assign(owner_.size(), 0);
   const index_t nx = cells_[0], ny = cells_[1];
   for (const auto& change : previous_owner_) {
-    const index_t n = change.first;
-    const int c[3] = {static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
-                      static_cast<int>(n / (nx * ny))};
+    const std::array<int, 3> c = node_coordinates(change.first);
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       // A periodic axis shorter than the cube is covered whole.
@@ -373,13 +381,10 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
   // kOwnChanges: the nodes this update changed, all the body's own (its log), as coordinates.
   std::vector<std::array<int, 3>> changed;
   if (reuse == LinkReuse::kOwnChanges)
-    for (const auto& change : own->previous_owner) {
-      const index_t n = change.first;
-      changed.push_back({static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
-                         static_cast<int>(n / (nx * ny))});
-    }
+    for (const auto& change : own->previous_owner)
+      changed.push_back(node_coordinates(change.first));
   // Whether a node within two of x_s (each axis, on the torus) changed owner.
-  auto near_own_change = [&](const int(&c)[3]) {
+  auto near_own_change = [&](const std::array<int, 3>& c) {
     for (const auto& x : changed) {
       bool near = true;
       for (int a = 0; a < 3 && near; ++a) {
@@ -395,11 +400,8 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
     const index_t s = solid[k];
     if (reuse == LinkReuse::kMarked && k + kPrefetchNodes < solid.size())
       __builtin_prefetch(&near_change_[solid[k + kPrefetchNodes]]);
-    const index_t row = s / nx;  // the coordinates once, for the position and the offsets
-    const int c[3] = {static_cast<int>(s - row * nx), static_cast<int>(row % ny),
-                      static_cast<int>(row / ny)};
-    const Vec3 xs =
-        nearest_image(params_.origin + dx_ * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5), centre);
+    const std::array<int, 3> c = node_coordinates(s);  // once, for the position and offsets
+    const Vec3 xs = nearest_image(node_position(c), centre);
     if ((xs - centre).norm() < deep) continue;
     const Vec3 xs_body = pose.to_body(xs);
     // q, the wall velocity and the torque arm of link l from x_s, from the q it had (`start`,

@@ -169,14 +169,14 @@ void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& s
   // f_opp(d)^*(x)). Written in the loop itself: GCC deletes calls of a function (or lambda) that
   // only prefetches, as if it had no effect.
   const T* a = a_.data();
-  constexpr bool even = v == View::kAaEven, fused = v != View::kReference;
+  constexpr bool even = v == View::kAaEven, aa = v != View::kReference;
   for_particle_links(
       std::max(l0, fixed) - fixed, l1 - fixed, [&](index_t g, index_t j0, index_t j1) {
         const auto& list = particle_links_[g].links;
         const index_t l = particle_offset_[g];
         const int group = detail::kFirstParticleGroup + static_cast<int>(g);
         for (index_t j = j0; j < j1; ++j) {
-          if (fused && j + kPrefetchLinks < j1) {
+          if (aa && j + kPrefetchLinks < j1) {
             const BoundaryLink& k = list[j + kPrefetchLinks];
             const index_t d = k.dir, o = kOpp[d];
             const index_t own = even ? o * stride_ + k.node : d * stride_ + k.partner;
