@@ -14,6 +14,7 @@ option(RWMI_BUILD_TESTS "Build unit, validation and regression tests" ON)
 option(RWMI_BUILD_BENCHMARKS "Build benchmarks" ON)
 option(RWMI_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/dev sanitize)"
        OFF)
+option(RWMI_MPI "Distributed runs with MPI (mpirun -np N rwmi run), when MPI is found" ON)
 option(RWMI_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang; implies RWMI_SANITIZE)"
        OFF)
 
@@ -26,6 +27,12 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   FiltersGeneral FiltersGeometry FiltersSources ImagingCore IOImage RenderingCore
   RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle ChartsCore
   ViewsContext2D RenderingContextOpenGL2 IOOggTheora)
+if(RWMI_MPI)
+  find_package(MPI COMPONENTS CXX)  # optional: without it rwmi runs on one rank
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: rwmi runs on one rank (install libopenmpi-dev for mpirun)")
+  endif()
+endif()
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # Warnings and optimisation shared by every rwmi target.

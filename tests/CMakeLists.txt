@@ -16,7 +16,7 @@ function(rwmi_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir unit validation regression_image benchmarks fuzz)
+foreach(dir unit validation regression_image benchmarks fuzz mpi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

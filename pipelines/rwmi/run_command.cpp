@@ -11,7 +11,10 @@
 #include "pipelines/rwmi/commands.hpp"
 #include "pipelines/rwmi/scene_input.hpp"
 #include "pipelines/rwmi/scene_run.hpp"
+#include "solver/common/communicator.hpp"
+#include "solver/common/error.hpp"
 #include "solver/common/log.hpp"
+#include "solver/scene/distribution.hpp"
 #include "solver/scene/run.hpp"
 
 namespace rwmi {
@@ -50,8 +53,23 @@ int run(const RunArguments& args) {
   if (args.threads >= 0) options.threads = args.threads;
   if (args.quiet) options.log = nullptr;
   if (!args.restart.empty()) restart_options(args, options);
+  // Under mpirun: every rank runs its block; rank 0 alone logs (distribution.hpp).
+  Communicator& world = world_communicator();
+  if (world.size() > 1) {
+    if (!args.restart.empty())
+      throw InputError("--restart", "\"" + args.restart + "\"",
+                       "a run on one rank (distributed runs write no checkpoints yet)");
+    options.comm = &world;
+    // What a distributed run cannot do is refused before anything is written.
+    scene::make_distribution(scene, world);
+    if (world.rank() != 0) {
+      options.log = nullptr;
+      set_log_level(LogLevel::kWarning);
+    }
+  }
   const std::filesystem::path dir = prepare_run(scene, options);
-  if (!args.quiet) std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
+  if (!args.quiet && world.rank() == 0)
+    std::fprintf(stderr, "rwmi run: %s\n", scene_origin(args.scene).c_str());
   run_with_vis_observers(scene, options, dir);
   return kExitOk;
 }
@@ -78,8 +96,13 @@ void register_run_command(CLI::App& app, CommandStatus& status) {
                    "0 = all cores)")
       ->check(CLI::Range(0, 1024));
   run_app->add_flag("--quiet,-q", args->quiet, "print nothing but errors");
-  run_app->callback(
-      [args, &status]() { run_reporting_errors(status, [&] { return run(*args); }); });
+  run_app->callback([args, &status]() {
+    run_reporting_errors(status, [&] { return run(*args); });
+    // A failure on one rank of a distributed run ends them all (the others would wait in the
+    // next exchange); the message is the failing rank's.
+    if (status.exit_code != kExitOk && world_communicator().size() > 1)
+      world_communicator().abort(status.exit_code);
+  });
 }
 
 }  // namespace rwmi

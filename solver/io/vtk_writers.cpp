@@ -133,8 +133,12 @@ vtkSmartPointer<vtkDataArray> make_node_array(const NodeField& field, index_t no
 void write_vti(const fs::path& path, const GridGeometry& grid, const std::vector<NodeField>& fields,
                double time_s) {
   vtkNew<vtkImageData> image;
-  image->SetDimensions(static_cast<int>(grid.cells[0]), static_cast<int>(grid.cells[1]),
-                       static_cast<int>(grid.cells[2]));
+  int extent[6];
+  for (int a = 0; a < 3; ++a) {
+    extent[2 * a] = static_cast<int>(grid.first[a]);
+    extent[2 * a + 1] = static_cast<int>(grid.first[a] + grid.cells[a] - 1);
+  }
+  image->SetExtent(extent);
   image->SetSpacing(grid.dx, grid.dx, grid.dx);
   image->SetOrigin(grid.lo.x() + 0.5 * grid.dx, grid.lo.y() + 0.5 * grid.dx,
                    grid.lo.z() + 0.5 * grid.dx);

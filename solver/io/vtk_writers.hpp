@@ -23,6 +23,9 @@ struct GridGeometry {
   Vec3 lo = Vec3::Zero();
   double dx = 1.0;
   std::array<index_t, 3> cells = {1, 1, 1};
+  // A piece of a larger grid (one rank's block, listed by a .pvti): the global index of its node
+  // 0; `lo` stays the whole grid's minimum, so the piece's extent is first .. first + cells - 1.
+  std::array<index_t, 3> first = {0, 0, 0};
   index_t node_count() const { return cells[0] * cells[1] * cells[2]; }
 };
 

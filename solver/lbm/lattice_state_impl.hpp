@@ -73,7 +73,8 @@ bool LatticeSolver<T>::crosses_wall(index_t n, int dir) const {
   coordinates(n, c);
   for (int a = 0; a < 3; ++a) {
     const int t = c[a] + kE[dir][a];
-    if (!config_.periodic(a) && (t < 0 || t >= n_[a])) return true;
+    if ((t < 0 && config_.has_links(2 * a)) || (t >= n_[a] && config_.has_links(2 * a + 1)))
+      return true;
   }
   return false;
 }
@@ -198,6 +199,12 @@ T LatticeSolver<T>::post_collision(View v, int j, index_t y) const {
 
 template <class T>
 void LatticeSolver<T>::step() {
+  // A block of a distributed run: before each AA pair of steps (and every second step of the
+  // reference scheme) the populations are in natural order, f_i(x) in a[i][x]; the two halo
+  // layers get the neighbours' nodes then, and the pair updates every interior node exactly
+  // (the halo's own values go stale from the outside in: one layer per step).
+  if (exchange_ && (steps_ & 1) == 0)
+    exchange_(SoaField{a_.data(), stride_, kQ, static_cast<int>(sizeof(T))});
   const VelocityOut vel = velocity_wanted() ? velocity_output() : VelocityOut{};
   int bad;
   if (config_.streaming == Streaming::kReference) {
@@ -222,8 +229,11 @@ void LatticeSolver<T>::raise_guard(index_t cell) {
   double rho = 0;
   Vec3 u = Vec3::Zero();
   moments(cell, rho, u);
-  const int i = static_cast<int>(cell % n_[0]), j = static_cast<int>((cell / n_[0]) % n_[1]),
-            k = static_cast<int>(cell / (static_cast<index_t>(n_[0]) * n_[1]));
+  // Global indices in a block of a distributed run (node_offset).
+  const std::array<int, 3>& o = config_.node_offset;
+  const int i = o[0] + static_cast<int>(cell % n_[0]),
+            j = o[1] + static_cast<int>((cell / n_[0]) % n_[1]),
+            k = o[2] + static_cast<int>(cell / (static_cast<index_t>(n_[0]) * n_[1]));
   const double h = config_.units.dx;
   const std::string where = "cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
                             std::to_string(k) + ") at (" + format_number((i + 0.5) * h) + ", " +

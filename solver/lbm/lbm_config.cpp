@@ -158,7 +158,9 @@ void LbmConfig::validate() const {
   for (int a = 0; a < 3; ++a) {
     const bool lo = faces[2 * a].kind == BoundaryKind::kPeriodic;
     const bool hi = faces[2 * a + 1].kind == BoundaryKind::kPeriodic;
-    if (lo != hi)
+    const bool block =
+        faces[2 * a].kind == BoundaryKind::kBlock || faces[2 * a + 1].kind == BoundaryKind::kBlock;
+    if (lo != hi && !block)
       throw InputError(face_key(2 * a + (lo ? 1 : 0)) + ".kind",
                        to_string(faces[2 * a + (lo ? 1 : 0)].kind),
                        "periodic, because the opposite face is periodic");
@@ -277,6 +279,8 @@ std::string to_string(BoundaryKind k) {
       return "moving_wall";
     case BoundaryKind::kVelocityInlet:
       return "velocity_inlet";
+    case BoundaryKind::kBlock:
+      return "block";
     default:
       return "pressure_outlet";
   }

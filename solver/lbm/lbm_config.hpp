@@ -20,7 +20,18 @@ enum class Collision { kBgk, kTrt, kRegularized };
 enum class Precision { kFloat, kDouble };
 enum class Streaming { kFast, kReference };  // AA in-place pattern | readable two-lattice
 // What the fluid does at a domain face (solver/common/domain_faces.hpp numbers the faces).
-enum class BoundaryKind { kPeriodic, kNoSlip, kMovingWall, kVelocityInlet, kPressureOutlet };
+// kBlock is not a scene value: the side of a rank's block that faces another block in a
+// distributed run (solver/common/block_decomposition.hpp). It has no links; the kernels stream
+// across it on the block's torus and the halo exchange (LbmSolver::set_population_exchange)
+// makes the two halo layers there hold the neighbour's nodes.
+enum class BoundaryKind {
+  kPeriodic,
+  kNoSlip,
+  kMovingWall,
+  kVelocityInlet,
+  kPressureOutlet,
+  kBlock
+};
 
 // The scene keys of the faces, x_min .. z_max (the one table of domain_faces.hpp).
 inline constexpr const auto& kFaceNames = kFaceKeys;
@@ -57,6 +68,13 @@ struct LbmConfig {
   double mach() const;                       // expected_lattice_velocity / cs
   double grid_reynolds() const;              // u_max dx / nu
   bool periodic(int axis) const { return faces[2 * axis].kind == BoundaryKind::kPeriodic; }
+  // Whether crossing face f needs a link (a wall, an inlet or an outlet).
+  bool has_links(int face) const {
+    return faces[face].kind != BoundaryKind::kPeriodic && faces[face].kind != BoundaryKind::kBlock;
+  }
+  // A rank's block of a larger lattice: the global index of node 0 (messages name global
+  // cells); {0, 0, 0} for the whole lattice.
+  std::array<int, 3> node_offset = {0, 0, 0};
   // Multi-line summary: tau, lattice viscosity, largest lattice velocity, Mach, grid Re.
   std::string describe() const;
 };

@@ -5,10 +5,12 @@
 // Fields are on the cell-centred node grid of DESIGN.md, n = i + N_x (j + N_y k).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "solver/common/halo_exchange.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/state_buffer.hpp"
 #include "solver/lbm/boundary_links.hpp"
@@ -124,6 +126,12 @@ class LbmSolver {
   // velocity of the current state, computed now by a separate pass (state_step tells which).
   VelocityView velocity_field();
 
+  // Distributed runs: `exchange` fills the halo layers of the population arrays (kQ components
+  // of the block's nodes, natural order) from the neighbouring blocks; the solver calls it
+  // before every even step. Faces of kind kBlock are the block's sides (lbm_config.hpp).
+  using PopulationExchange = std::function<void(const SoaField&)>;
+  void set_population_exchange(PopulationExchange exchange) { exchange_ = std::move(exchange); }
+
   // tau, lattice viscosity, largest expected lattice velocity, Mach, grid Reynolds number.
   std::string describe() const;
   // Bytes moved per fluid-node update by the chosen streaming scheme (bandwidth model).
@@ -151,6 +159,7 @@ class LbmSolver {
   std::vector<Vec3> group_momentum_, group_torque_;
   std::array<Vec3, 7> wall_momentum_{};
   std::array<double, 3> force_lb_{};
+  PopulationExchange exchange_;
 
  private:
   long macro_step_ = -1;

@@ -11,7 +11,7 @@ namespace {
 
 // Node of the cell containing q on one axis (nodes are cell centres): wrapped on periodic
 // axes, clamped to [0, n-1] otherwise.
-int nearest_node(double q, double lo, double dx, int n, bool periodic) {
+int whole_grid_node(double q, double lo, double dx, int n, bool periodic) {
   const double g = std::floor((q - lo) / dx);
   if (periodic && !(g >= 0.0 && g < n)) {
     // The wrapped value is clamped before the conversion (rounding at huge g, or a NaN,
@@ -21,15 +21,24 @@ int nearest_node(double q, double lo, double dx, int n, bool periodic) {
   return clamped_cell(g, n);
 }
 
+// The same on a rank's block (NodeGrid::first, whole): the whole grid's node, shifted.
+int nearest_node(double q, const NodeGrid& grid, int axis) {
+  const int whole = grid.whole[axis];
+  if (whole == 0)
+    return whole_grid_node(q, grid.lo[axis], grid.dx, grid.n[axis], grid.periodic[axis]);
+  const int i = whole_grid_node(q, grid.lo[axis], grid.dx, whole, grid.periodic[axis]);
+  return std::clamp(i - grid.first[axis], 0, grid.n[axis] - 1);
+}
+
 }  // namespace
 
 void count_per_node(const SoluteParticles& particles, const NodeGrid& grid,
                     std::vector<std::uint32_t>& out) {
   out.assign(grid.node_count(), 0);
   for (std::size_t p = 0; p < particles.size(); ++p) {
-    const int i = nearest_node(particles.x[p], grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
-    const int j = nearest_node(particles.y[p], grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1]);
-    const int k = nearest_node(particles.z[p], grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
+    const int i = nearest_node(particles.x[p], grid, 0);
+    const int j = nearest_node(particles.y[p], grid, 1);
+    const int k = nearest_node(particles.z[p], grid, 2);
     ++out[grid.linear_index(i, j, k)];
   }
 }
@@ -49,12 +58,12 @@ void bin_concentration(const SoluteParticles& particles, double mass_per_particl
   // outermost node on other axes (f = 0 there puts the whole weight on that node).
   out.assign(grid.node_count(), 0.0);
   for (std::size_t p = 0; p < particles.size(); ++p) {
-    const AxisStencil sx =
-        axis_stencil(particles.x[p], grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
-    const AxisStencil sy =
-        axis_stencil(particles.y[p], grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1]);
-    const AxisStencil sz =
-        axis_stencil(particles.z[p], grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
+    const AxisStencil sx = axis_stencil(particles.x[p], grid.lo.x(), grid.dx, grid.n[0],
+                                        grid.periodic[0], grid.first[0], grid.whole[0]);
+    const AxisStencil sy = axis_stencil(particles.y[p], grid.lo.y(), grid.dx, grid.n[1],
+                                        grid.periodic[1], grid.first[1], grid.whole[1]);
+    const AxisStencil sz = axis_stencil(particles.z[p], grid.lo.z(), grid.dx, grid.n[2],
+                                        grid.periodic[2], grid.first[2], grid.whole[2]);
     const int is[2] = {sx.i0, sx.i1}, js[2] = {sy.i0, sy.i1}, ks[2] = {sz.i0, sz.i1};
     const double wx[2] = {1.0 - sx.f, sx.f}, wy[2] = {1.0 - sy.f, sy.f}, wz[2] = {1.0 - sz.f, sz.f};
     for (int c = 0; c < 2; ++c)

@@ -347,10 +347,12 @@ void sort_by_cell(SoluteParticles& particles, const NodeGrid& grid) {
   const double* z = particles.z.data();
   std::uint32_t* keys = s.keys.data();
   const double inv_dx = 1.0 / grid.dx, lox = grid.lo.x(), loy = grid.lo.y(), loz = grid.lo.z();
+  const double fx = grid.first[0], fy = grid.first[1], fz = grid.first[2];
   for_each_index(n, [=](index_t p) {
-    const int i = clamped_cell((x[p] - lox) * inv_dx, nx);
-    const int j = clamped_cell((y[p] - loy) * inv_dx, ny);
-    const int k = clamped_cell((z[p] - loz) * inv_dx, nz);
+    // On a rank's block the cell is shifted into it (NodeGrid::first; 0 on one rank).
+    const int i = clamped_cell((x[p] - lox) * inv_dx - fx, nx);
+    const int j = clamped_cell((y[p] - loy) * inv_dx - fy, ny);
+    const int k = clamped_cell((z[p] - loz) * inv_dx - fz, nz);
     keys[p] = (static_cast<std::uint32_t>(i) >> shift) +
               groups_x * (static_cast<std::uint32_t>(j) + static_cast<std::uint32_t>(ny) * k);
   });

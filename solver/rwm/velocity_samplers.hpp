@@ -3,6 +3,7 @@
 // fields and trilinear interpolation of a lattice velocity field (paper §2.4.1). Each sampler is
 // a small value type with an inline `sample`; random_walk_step dispatches on the variant once
 // per step and runs a kernel templated on the concrete sampler.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <variant>
@@ -73,22 +74,38 @@ struct AxisStencil {
   double f;
 };
 
-inline AxisStencil axis_stencil(double p, double lo, double dx, int n, bool periodic) {
+//
+// On a rank's block (NodeGrid::first and whole, distributed runs) the stencil is that of the
+// whole grid -- the same g and weights, bit for bit -- with its node indices shifted by
+// -first into the block; a periodic axis does not wrap there (the halo holds the nodes across
+// the seam), and indices are clamped to the block.
+inline AxisStencil block_indices(AxisStencil s, int n, int first, int whole) {
+  if (whole == 0) return s;
+  s.i0 = std::clamp(s.i0 - first, 0, n - 1);
+  s.i1 = std::clamp(s.i1 - first, 0, n - 1);
+  return s;
+}
+
+inline AxisStencil axis_stencil(double p, double lo, double dx, int n, bool periodic, int first = 0,
+                                int whole = 0) {
+  const int local_n = n;
+  if (whole > 0) n = whole;
   const double g = (p - lo) / dx - 0.5;
   if (periodic) {
     // Clamped before the conversion (a NaN or a far point would make it undefined); points in
     // the box have -1 < g < n. A NaN gives NaN weights, which the step reports.
     const double fl = std::floor(g > -1.0 ? (g < n ? g : n) : -1.0);
     int i0 = static_cast<int>(fl);
+    if (whole > 0) return block_indices({i0, i0 + 1, g - fl}, local_n, first, whole);
     if (i0 < 0 || i0 >= n) i0 = ((i0 % n) + n) % n;
     const int i1 = (i0 + 1 == n) ? 0 : i0 + 1;
     return {i0, i1, g - fl};
   }
-  if (!(g > 0.0)) return {0, 0, 0.0};
-  if (g >= n - 1) return {n - 1, n - 1, 0.0};
+  if (!(g > 0.0)) return block_indices({0, 0, 0.0}, local_n, first, whole);
+  if (g >= n - 1) return block_indices({n - 1, n - 1, 0.0}, local_n, first, whole);
   const double fl = std::floor(g);
   const int i0 = static_cast<int>(fl);
-  return {i0, i0 + 1, g - fl};
+  return block_indices({i0, i0 + 1, g - fl}, local_n, first, whole);
 }
 
 // Lattice velocity field on a NodeGrid, components as SoA arrays of float or double; the
@@ -107,9 +124,12 @@ struct LatticeVelocityFieldT {
   double to_si = 1.0;
 
   void sample(double x, double y, double z, double& vx, double& vy, double& vz) const {
-    const AxisStencil sx = axis_stencil(x, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0]);
-    const AxisStencil sy = axis_stencil(y, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1]);
-    const AxisStencil sz = axis_stencil(z, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2]);
+    const AxisStencil sx = axis_stencil(x, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0],
+                                        grid.first[0], grid.whole[0]);
+    const AxisStencil sy = axis_stencil(y, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1],
+                                        grid.first[1], grid.whole[1]);
+    const AxisStencil sz = axis_stencil(z, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2],
+                                        grid.first[2], grid.whole[2]);
     const std::ptrdiff_t nx = grid.n[0], nxy = nx * grid.n[1];
     const std::ptrdiff_t r00 = sy.i0 * nx + sz.i0 * nxy, r10 = sy.i1 * nx + sz.i0 * nxy;
     const std::ptrdiff_t r01 = sy.i0 * nx + sz.i1 * nxy, r11 = sy.i1 * nx + sz.i1 * nxy;
@@ -132,7 +152,10 @@ struct LatticeVelocityFieldT {
   // The same stencil as axis_stencil for m <= kMaxBlock coordinates of one axis, in the form
   // i1 = i0 + 1 (or the seam) with the clamped half cells expressed as f = 0 or f = 1.
   static void block_stencil(const double* q, int m, double lo, double dx, int n, bool periodic,
-                            int* i0, int* i1, double* f) {
+                            int first, int whole, int* i0, int* i1, double* f) {
+    const int local_n = n;
+    const bool block = whole > 0;  // a rank's block: the whole grid's stencil, shifted
+    if (block) n = whole;
     const double inv = 1.0 / dx;
     const double top = n - 1;
     const int last_pair = n >= 2 ? n - 2 : 0;
@@ -146,7 +169,11 @@ struct LatticeVelocityFieldT {
       int p0 = fl < 0 ? fl + n : fl;
       p0 = p0 >= n ? p0 - n : p0;
       p0 = p0 < 0 ? 0 : (p0 > n - 1 ? n - 1 : p0);
-      const int p1 = p0 + 1 >= n ? 0 : p0 + 1;
+      int p1 = p0 + 1 >= n ? 0 : p0 + 1;
+      if (block) {  // no seam in a block: its halo holds the nodes across it
+        p0 = fl;
+        p1 = fl + 1;
+      }
       const double pf = g - fl;
       // Walls: clamp g to [0, n-1]; the last pair (n-2, n-1) with f = 1 is node n-1.
       const double gc = g < 0.0 ? 0.0 : (g > top ? top : g);
@@ -157,6 +184,10 @@ struct LatticeVelocityFieldT {
       i0[k] = periodic ? p0 : c0;
       i1[k] = periodic ? p1 : c1;
       f[k] = periodic ? pf : cf;
+      if (block) {
+        i0[k] = std::clamp(i0[k] - first, 0, local_n - 1);
+        i1[k] = std::clamp(i1[k] - first, 0, local_n - 1);
+      }
     }
   }
 
@@ -165,9 +196,12 @@ struct LatticeVelocityFieldT {
     int ix0[kMaxBlock], ix1[kMaxBlock], iy0[kMaxBlock], iy1[kMaxBlock], iz0[kMaxBlock],
         iz1[kMaxBlock];
     double fx[kMaxBlock], fy[kMaxBlock], fz[kMaxBlock];
-    block_stencil(x, m, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0], ix0, ix1, fx);
-    block_stencil(y, m, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1], iy0, iy1, fy);
-    block_stencil(z, m, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2], iz0, iz1, fz);
+    block_stencil(x, m, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0], grid.first[0],
+                  grid.whole[0], ix0, ix1, fx);
+    block_stencil(y, m, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1], grid.first[1],
+                  grid.whole[1], iy0, iy1, fy);
+    block_stencil(z, m, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2], grid.first[2],
+                  grid.whole[2], iz0, iz1, fz);
     // Node indices in 64 bits: lattices of up to 2^34 nodes are accepted, and i + nx j + nxy k
     // overflows an int beyond 2^31 (tests/unit/rwm: test_velocity_sampler_indices).
     const std::int64_t nx = grid.n[0], nxy = nx * grid.n[1];

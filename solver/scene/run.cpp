@@ -3,6 +3,8 @@
 #include <memory>
 #include <optional>
 
+#include "solver/common/error.hpp"
+#include "solver/common/log.hpp"
 #include "solver/common/memory.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/progress.hpp"
@@ -33,7 +35,7 @@ class RunOutputs {
              const std::vector<Observer*>& observers, StateReader* resume = nullptr)
       : sim_(sim),
         plan_(plan),
-        output_(sim.scene(), dir, sim.grid(), sim.sampler()),
+        output_(sim.scene(), dir, sim.grid(), sim.sampler(), sim.distribution()),
         observers_(observers),
         output_stage_(sim.stages().add("output")) {
     const OutputConfig& out = sim.scene().output;
@@ -175,6 +177,25 @@ std::optional<io::Checkpoint> restore_simulation(Simulation& sim, const RunOptio
   return restart;
 }
 
+// The solute per rank at the start: the chosen decomposition balances the lattice, not the
+// solute, and a band or a point source can sit on one rank (the paper's section 4 band lies in
+// one z-layer: a cut across z leaves it all to one rank).
+void report_solute_balance(const Simulation& sim, Communicator& comm, std::FILE* log) {
+  double most = static_cast<double>(sim.solutes().size());
+  const double total = sum_over_ranks(most, comm);
+  comm.max(&most, 1);
+  if (total == 0) return;
+  const double ratio = most / (total / comm.size());
+  if (log)
+    std::fprintf(log, "solute per rank: at most %.0f of %.0f (%.2f x the mean)\n", most, total,
+                 ratio);
+  if (ratio > 1.5 && comm.rank() == 0)
+    log_warning("the solute is unevenly spread over the ranks (the busiest holds " +
+                format_number(ratio) +
+                " x the mean): set numerics.blocks to split the axes the solute fills (for a "
+                "band across z, x or y)");
+}
+
 std::optional<BodyTotals> final_body_totals(const Simulation& sim) {
   if (!sim.dem()) return std::nullopt;
   BodyTotals totals = sim.body_totals();
@@ -201,7 +222,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   const fs::path dir = run_output_dir(scene, options);
   if (options.log) std::fprintf(options.log, "%s", describe_plan(scene, plan).c_str());
 
-  Simulation sim(scene);
+  std::optional<Distribution> distribution;
+  if (options.comm && options.comm->size() > 1)
+    distribution = make_distribution(scene, *options.comm);
+  const bool root = !distribution || distribution->layout.rank == 0;
+  if (options.log && distribution)
+    std::fprintf(
+        options.log, "distributed: %s on %s\n", options.comm->describe().c_str(),
+        describe(distribution->layout).substr(0, describe(distribution->layout).find(',')).c_str());
+  Simulation sim(scene, distribution ? &*distribution : nullptr);
+  if (distribution) report_solute_balance(sim, *options.comm, options.log);
   double wall_before = 0.0;  // of the checkpointed run [s]
   const std::optional<io::Checkpoint> restart = restore_simulation(sim, options, dir, wall_before);
   // The solver's own measurements observe the run like vis/'s snapshots, after them.
@@ -219,9 +249,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
     outputs_holder.emplace(sim, plan, dir, all_observers);
   RunOutputs& outputs = *outputs_holder;
   RunCheckpoints checkpoints(scene, dir, sim.stages());
-  io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
+  if (root) io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
   if (!restart) {
-    io::remove_checkpoints(dir);  // an earlier run's: they would not match the new files
+    if (root) io::remove_checkpoints(dir);  // an earlier run's: they would not match the files
     outputs.at_step();
   }
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,
@@ -243,6 +273,20 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   summary.threads = thread_count();
   summary.solute_steps = sim.solute_steps();
   summary.ledger = sim.ledger();
+  if (distribution) {
+    summary.ranks = options.comm->size();
+    summary.blocks = distribution->layout.blocks;
+    summary.ledger = summed_ledger(sim.ledger(), *options.comm);
+    summary.solute_steps = sum_over_ranks(summary.solute_steps, *options.comm);
+    const DistributionStats& d = sim.distribution_stats();
+    double slowest[2] = {d.halo_exchange_s, d.migration_s};
+    options.comm->max(slowest, 2);
+    summary.halo_exchange_s = slowest[0];
+    summary.migration_s = slowest[1];
+    summary.halo_bytes = sum_over_ranks(d.halo_bytes, *options.comm);
+    summary.migrated = sum_over_ranks(d.migrated, *options.comm);
+    summary.halo_exchanges = d.halo_exchanges;
+  }
   summary.bodies = final_body_totals(sim);
   if (const auto* s = sim.solute_body_stats()) summary.solute_bodies = *s;
   if (sim.fluid_bodies()) summary.fluid_bodies = sim.fluid_body_totals();
@@ -250,6 +294,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   summary.wall_s = wall_before + total.seconds();
   summary.memory_estimate_bytes = plan.memory_bytes;
   summary.peak_resident_bytes = peak_resident_bytes();
+  if (!root) return summary;
   io::write_text_atomically(dir / "summary.json", summary.to_json().dump(2) + "\n");
   if (options.log) std::fprintf(options.log, "%s", summary.text().c_str());
   return summary;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "solver/common/communicator.hpp"
 #include "solver/scene/observer.hpp"
 #include "solver/scene/run_summary.hpp"
 #include "solver/scene/scene.hpp"
@@ -22,6 +23,10 @@ struct RunOptions {
   // run_checkpoint.hpp) instead of starting at step 0. The outputs go on in the run's output
   // folder, which should be the checkpointed run's.
   std::optional<std::filesystem::path> restart_dir;
+  // The ranks of a distributed run (world_communicator() under mpirun); null or one rank: the
+  // whole scene here. Only rank 0 logs and writes the summary and the .pvd / .pvti / .pvtp
+  // lists; every rank writes its pieces (distribution.hpp).
+  Communicator* comm = nullptr;
 };
 
 // The output folder of a run: options.out_dir, else the scene's output.dir.

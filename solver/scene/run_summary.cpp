@@ -141,10 +141,18 @@ std::string RunSummary::text() const {
   char line[512];
   std::snprintf(line, sizeof line,
                 "summary: %lld steps, t = %s s, wall time %.3f s, %.1f steps/s, %.2f M solute "
-                "particle-steps/s on %d thread(s), %lld output steps\n",
+                "particle-steps/s on %d thread(s) x %d rank(s), %lld output steps\n",
                 steps, format_number(simulated_time_s).c_str(), wall_s, steps_per_s(),
-                solute_steps_per_s() / 1e6, threads, outputs);
+                solute_steps_per_s() / 1e6, threads, ranks, outputs);
   std::string out = line + stages.text(wall_s);
+  if (ranks > 1) {
+    std::snprintf(line, sizeof line,
+                  "distributed: %d ranks, %d x %d x %d blocks; halo exchange %.3f s (slowest rank, "
+                  "in the fluid stage), %s sent; solute hand-over %.3f s, %.0f particles\n",
+                  ranks, blocks[0], blocks[1], blocks[2], halo_exchange_s,
+                  format_bytes(halo_bytes).c_str(), migration_s, migrated);
+    out += line;
+  }
   std::snprintf(line, sizeof line, "memory: peak resident %s, estimate %s\n",
                 format_bytes(peak_resident_bytes).c_str(),
                 format_bytes(memory_estimate_bytes).c_str());
@@ -173,6 +181,14 @@ nlohmann::json RunSummary::to_json() const {
       {"solute_particle_steps_per_s", solute_steps_per_s()},
       {"steps_per_s", steps_per_s()},
       {"threads", threads},
+      {"ranks", ranks},
+      {"blocks", blocks},
+      {"distributed",
+       {{"halo_exchange_s", halo_exchange_s},
+        {"halo_exchanges", halo_exchanges},
+        {"halo_bytes", halo_bytes},
+        {"solute_migration_s", migration_s},
+        {"solute_migrated", migrated}}},
       {"memory",
        {{"estimate_bytes", memory_estimate_bytes},
         {"peak_resident_bytes", peak_resident_bytes},

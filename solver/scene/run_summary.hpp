@@ -49,6 +49,12 @@ struct RunSummary {
   long long frames = 0;       // snapshots written by observers
   std::string movie;          // the movie file, when an observer encoded one
   int threads = 1;
+  int ranks = 1;                          // MPI ranks of a distributed run
+  std::array<int, 3> blocks = {1, 1, 1};  // its blocks per axis
+  // Its halo exchanges and solute hand-overs: the slowest rank's seconds, all ranks' bytes and
+  // particles (zero on one rank).
+  double halo_exchange_s = 0.0, halo_bytes = 0.0, migration_s = 0.0, migrated = 0.0;
+  long long halo_exchanges = 0;
   // rwmi check's memory estimate (module_plan.hpp) and the measured peak resident size [bytes].
   double memory_estimate_bytes = 0.0;
   double peak_resident_bytes = 0.0;

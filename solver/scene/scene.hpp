@@ -194,6 +194,9 @@ struct NumericsConfig {
   // (Eq. 9 with its own time step); 1 = every step.
   long long solute_every = 1;
   double solute_dt() const { return static_cast<double>(solute_every) * dt; }
+  // Distributed runs (mpirun -np N): blocks per axis of the lattice, their product N; all 0 =
+  // chosen from N and the lattice shape (solver/common/block_decomposition.hpp).
+  std::array<int, 3> blocks = {0, 0, 0};
 };
 
 struct Scene {

@@ -20,7 +20,8 @@ inline const std::vector<std::string> kNumericsKeys = {"dt",           "end_time
                                                        "streaming",    "mach_limit",
                                                        "dem_dt",       "dem_safety",
                                                        "bounce_back",  "dem_max_failed_solves",
-                                                       "solute_every", "hydro_force_average"};
+                                                       "solute_every", "hydro_force_average",
+                                                       "blocks"};
 
 // "x" -> 0, "y" -> 1, "z" -> 2 (the name has been validated against kAxes).
 inline int axis_index(const std::string& name) {

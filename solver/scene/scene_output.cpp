@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "solver/common/parallel.hpp"
+#include "solver/io/parallel_vtk.hpp"
 
 namespace rwmi::scene {
 
@@ -19,6 +20,35 @@ int digits(long long n) {
   return d;
 }
 
+// The layers a piece shares with the next block up (not across a periodic seam: the whole
+// extent ends at the last node).
+std::array<int, 3> piece_overlap(const BlockLayout& l) {
+  std::array<int, 3> o{};
+  for (int a = 0; a < 3; ++a) o[a] = l.coords[a] + 1 < l.blocks[a] ? 1 : 0;
+  return o;
+}
+
+// The piece of a block field: its halo's first layer filled from the neighbours, then the
+// interior and the shared layer copied out.
+template <class T>
+std::vector<T> piece_of(std::vector<T> block, const BlockLayout& l, HaloExchange& halo) {
+  halo.exchange(SoaField{block.data(), static_cast<std::int64_t>(block.size()), 1,
+                         static_cast<int>(sizeof(T))},
+                1);
+  const std::array<int, 3> e = l.extended(), o = piece_overlap(l);
+  std::vector<T> out;
+  out.reserve(static_cast<std::size_t>(l.count[0] + o[0]) * (l.count[1] + o[1]) *
+              (l.count[2] + o[2]));
+  for (int k = l.halo_lo[2]; k < l.halo_lo[2] + l.count[2] + o[2]; ++k)
+    for (int j = l.halo_lo[1]; j < l.halo_lo[1] + l.count[1] + o[1]; ++j) {
+      const std::size_t row =
+          static_cast<std::size_t>(e[0]) * (j + static_cast<std::size_t>(e[1]) * k);
+      out.insert(out.end(), block.begin() + row + l.halo_lo[0],
+                 block.begin() + row + l.halo_lo[0] + l.count[0] + o[0]);
+    }
+  return out;
+}
+
 }  // namespace
 
 std::string SceneOutput::series_file(const std::string& series, long long step, int width,
@@ -29,7 +59,7 @@ std::string SceneOutput::series_file(const std::string& series, long long step, 
 }
 
 SceneOutput::SceneOutput(const Scene& scene, fs::path dir, const NodeGrid& grid,
-                         const VelocitySampler& sampler)
+                         const VelocitySampler& sampler, const Distribution* distribution)
     : write_concentration_(scene.output.write_concentration),
       write_velocity_(scene.output.write_velocity),
       write_density_(scene.output.write_density),
@@ -41,6 +71,9 @@ SceneOutput::SceneOutput(const Scene& scene, fs::path dir, const NodeGrid& grid,
       fields_pvd_(dir_ / "fields.pvd"),
       particles_pvd_(dir_ / "solute.pvd") {
   lbm_ = scene.fluid.model == FlowModel::kLbm;
+  distribution_ = distribution;
+  if (distribution_)
+    halo_ = std::make_unique<HaloExchange>(*distribution_->comm, distribution_->layout);
   write_fields_ = write_concentration_ || write_velocity_ || write_density_ || write_solid_;
   fs::create_directories(dir_);
   geometry_.lo = grid.lo;
@@ -90,24 +123,106 @@ void SceneOutput::write(long long step, double time_s, const SoluteParticles& pa
       fields.push_back(io::NodeField::vector3("velocity", "m/s", ux_, uy_, uz_));
     if (write_solid_ && fluid.solid)
       fields.push_back(io::NodeField::scalar("solid", "1", *fluid.solid));
-    const std::string name = series_file("fields", step, width_, "vti");
+    write_fields(series_file("fields", step, width_, distribution_ ? "pvti" : "vti"), fields,
+                 time_s);
+  }
+  if (write_particles_)
+    write_particles(series_file("solute", step, width_, distribution_ ? "pvtp" : "vtp"), particles,
+                    time_s);
+}
+
+std::string SceneOutput::piece_name(const std::string& file, int rank) const {
+  const std::string stem = file.substr(0, file.rfind('.'));
+  const std::string extension = file.substr(file.rfind('.') + 2);  // pvti -> vti
+  char number[16];
+  std::snprintf(number, sizeof number, "%04d", rank);
+  return stem + "_p" + number + "." + extension;
+}
+
+void SceneOutput::write_fields(const std::string& name, const std::vector<io::NodeField>& fields,
+                               double time_s) {
+  if (!distribution_) {
     io::write_vti(dir_ / name, geometry_, fields, time_s);
     fields_pvd_.add(time_s, name);
     files_written_ += 2;
+    return;
   }
-  if (write_particles_) {
-    const io::ParticleCloudView view{static_cast<io::index_t>(particles.size()), particles.x.data(),
-                                     particles.y.data(), particles.z.data(), particles.id.data()};
-    const std::string name = series_file("solute", step, width_, "vtp");
-    if (subsample_ > 0 && subsample_ < view.count) {
-      const auto chosen = io::select_subsample(particles.id.data(), view.count, subsample_);
-      io::write_particle_cloud_vtp(dir_ / name, view, &chosen, time_s);
-    } else {
-      io::write_particle_cloud_vtp(dir_ / name, view, nullptr, time_s);
-    }
+  // This rank's piece: the interior of its block and, towards a higher block, the first layer
+  // of that block (VTK's pieces share their boundary points; without it the cells between two
+  // pieces are missing), at its place in the whole grid.
+  const BlockLayout& l = distribution_->layout;
+  std::vector<std::vector<double>> columns;
+  std::vector<std::vector<std::int32_t>> int_columns;
+  std::vector<io::NodeField> fields_of_piece;
+  for (const io::NodeField& f : fields) {
+    io::NodeField p{f.name, f.unit, {}, {}, {}};
+    const auto nodes = static_cast<std::size_t>(geometry_.node_count());
+    for (const double* c : f.columns)
+      p.columns.push_back(columns.emplace_back(piece(std::vector<double>(c, c + nodes))).data());
+    for (const float* c : f.float_columns)
+      p.columns.push_back(columns.emplace_back(piece(std::vector<double>(c, c + nodes))).data());
+    for (const std::int32_t* c : f.int_columns)
+      p.int_columns.push_back(
+          int_columns.emplace_back(piece(std::vector<std::int32_t>(c, c + nodes))).data());
+    fields_of_piece.push_back(std::move(p));
+  }
+  io::GridGeometry g = geometry_;
+  const std::array<int, 3> shared = piece_overlap(l);
+  for (int a = 0; a < 3; ++a) {
+    g.cells[a] = l.count[a] + shared[a];
+    g.first[a] = l.first[a];
+  }
+  io::write_vti(dir_ / piece_name(name, l.rank), g, fields_of_piece, time_s);
+  distribution_->comm->barrier();  // every piece is on disk before the list names it
+  ++files_written_;
+  if (l.rank != 0) return;
+  std::vector<io::ImagePiece> pieces;
+  for (int r = 0; r < l.rank_count(); ++r) {
+    const BlockLayout b = make_block_layout(l.cells, distribution_->whole.periodic, l.blocks, r);
+    const std::array<int, 3> o = piece_overlap(b);
+    pieces.push_back({{b.first[0], b.first[1], b.first[2]},
+                      {b.count[0] + o[0], b.count[1] + o[1], b.count[2] + o[2]},
+                      piece_name(name, r)});
+  }
+  io::GridGeometry whole = geometry_;
+  whole.cells = {l.cells[0], l.cells[1], l.cells[2]};
+  io::write_pvti(dir_ / name, whole, pieces, io::describe_node_fields(fields_of_piece));
+  fields_pvd_.add(time_s, name);
+  files_written_ += 2;
+}
+
+void SceneOutput::write_particles(const std::string& name, const SoluteParticles& particles,
+                                  double time_s) {
+  const io::ParticleCloudView view{static_cast<io::index_t>(particles.size()), particles.x.data(),
+                                   particles.y.data(), particles.z.data(), particles.id.data()};
+  const bool subsampled = subsample_ > 0 && subsample_ < view.count;
+  const auto chosen = subsampled ? io::select_subsample(particles.id.data(), view.count, subsample_)
+                                 : std::vector<io::index_t>{};
+  const std::vector<io::index_t>* indices = subsampled ? &chosen : nullptr;
+  if (!distribution_) {
+    io::write_particle_cloud_vtp(dir_ / name, view, indices, time_s);
     particles_pvd_.add(time_s, name);
     files_written_ += 2;
+    return;
   }
+  const int rank = distribution_->layout.rank, ranks = distribution_->comm->size();
+  io::write_particle_cloud_vtp(dir_ / piece_name(name, rank), view, indices, time_s);
+  distribution_->comm->barrier();
+  ++files_written_;
+  if (rank != 0) return;
+  std::vector<std::string> pieces;
+  for (int r = 0; r < ranks; ++r) pieces.push_back(piece_name(name, r));
+  io::write_particle_pvtp(dir_ / name, pieces);
+  particles_pvd_.add(time_s, name);
+  files_written_ += 2;
+}
+
+std::vector<double> SceneOutput::piece(const std::vector<double>& block) const {
+  return piece_of(block, distribution_->layout, *halo_);
+}
+
+std::vector<std::int32_t> SceneOutput::piece(const std::vector<std::int32_t>& block) const {
+  return piece_of(block, distribution_->layout, *halo_);
 }
 
 }  // namespace rwmi::scene

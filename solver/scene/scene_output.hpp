@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "solver/io/pvd_collection.hpp"
@@ -13,6 +14,7 @@
 #include "solver/rwm/node_grid.hpp"
 #include "solver/rwm/solute_particles.hpp"
 #include "solver/rwm/velocity_samplers.hpp"
+#include "solver/scene/distribution.hpp"
 #include "solver/scene/scene.hpp"
 
 namespace rwmi::scene {
@@ -29,8 +31,11 @@ struct FluidFields {
 class SceneOutput {
  public:
   // Creates the output folder. `sampler` gives the velocity written on the nodes.
+  // With a `distribution` (a distributed run) `grid` is this rank's block: each rank writes its
+  // piece of every file (the block's interior nodes, its own solute particles) and rank 0 the
+  // .pvti / .pvtp that lists them, and the .pvd collections of those.
   SceneOutput(const Scene& scene, std::filesystem::path dir, const NodeGrid& grid,
-              const VelocitySampler& sampler);
+              const VelocitySampler& sampler, const Distribution* distribution = nullptr);
 
   // Writes the files of one output step. `concentration` is used when concentration is written;
   // `fluid` (lbm scenes) gives the density and the velocity written instead of the prescribed one.
@@ -47,9 +52,20 @@ class SceneOutput {
                                  const std::string& extension);
 
  private:
+  void write_fields(const std::string& name, const std::vector<io::NodeField>& fields,
+                    double time_s);
+  void write_particles(const std::string& name, const SoluteParticles& particles, double time_s);
+  // A field of the block (with halos) as a compact copy of this rank's piece: its interior nodes
+  // and the layer it shares with the next block up (filled from there).
+  std::vector<double> piece(const std::vector<double>& block) const;
+  std::vector<std::int32_t> piece(const std::vector<std::int32_t>& block) const;
+  std::string piece_name(const std::string& file, int rank) const;
+
   bool write_fields_, write_concentration_, write_velocity_, write_density_, write_solid_;
   bool write_particles_;
   bool lbm_;
+  const Distribution* distribution_ = nullptr;
+  std::unique_ptr<HaloExchange> halo_;  // the pieces' shared layer (distributed runs)
   long long subsample_;
   int width_;
   std::filesystem::path dir_;

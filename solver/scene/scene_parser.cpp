@@ -140,6 +140,15 @@ NumericsConfig read_numerics(const json& value) {
   n.end_time = static_cast<double>(n.steps) * n.dt;
   n.threads = static_cast<int>(o.integer_or("threads", 0, 0, 1024));
   n.solute_every = o.integer_or("solute_every", 1, 1, 1000000);
+  if (o.has("blocks")) {
+    const json& b = value.at("blocks");
+    if (!b.is_array() || b.size() != 3 || !b[0].is_number_integer() || !b[1].is_number_integer() ||
+        !b[2].is_number_integer() || b[0] < 1 || b[1] < 1 || b[2] < 1 || b[0] > 65536 ||
+        b[1] > 65536 || b[2] > 65536)
+      throw InputError("numerics.blocks", show(b),
+                       "three whole numbers of blocks per axis, each 1 to 65536, e.g. [1, 1, 2]");
+    n.blocks = {b[0].get<int>(), b[1].get<int>(), b[2].get<int>()};
+  }
   if (n.steps % n.solute_every != 0)
     throw InputError("numerics.solute_every", std::to_string(n.solute_every),
                      "a divisor of the step count " + std::to_string(n.steps) +

@@ -4,6 +4,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
+#include "solver/common/timer.hpp"
 #include "solver/coupling/fluid_solute.hpp"
 #include "solver/coupling/solid_fraction.hpp"
 #include "solver/rwm/concentration.hpp"
@@ -33,15 +34,27 @@ VelocitySampler make_sampler(const Scene& scene) {
   return ZeroFlow{};
 }
 
-Simulation::Simulation(const Scene& scene)
+Simulation::Simulation(const Scene& scene, const Distribution* distribution)
     : scene_(scene),
+      distribution_(distribution),
       domain_(scene.domain.solute_domain()),
-      grid_(node_grid_for(domain_, scene.domain.dx)),
+      grid_(distribution ? block_grid(*distribution) : node_grid_for(domain_, scene.domain.dx)),
       sampler_(make_sampler(scene)) {
   walk_.diffusion = scene.solute.diffusion;
   walk_.dt = scene.numerics.solute_dt();
   walk_.seed = scene.solute.seed;
-  if (scene.fluid.model == FlowModel::kLbm) {
+  if (scene.fluid.model == FlowModel::kLbm && distribution_) {
+    fluid_ = lbm::LbmSolver::create(block_lattice(scene.fluid.lbm, *distribution_));
+    halo_ = std::make_unique<HaloExchange>(*distribution_->comm, distribution_->layout);
+    fluid_->set_population_exchange([this](const SoaField& f) {
+      const Stopwatch clock;
+      halo_->exchange(f);
+      distribution_stats_.halo_exchange_s += clock.seconds();
+      distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
+      ++distribution_stats_.halo_exchanges;
+    });
+    if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
+  } else if (scene.fluid.model == FlowModel::kLbm) {
     fluid_ = lbm::LbmSolver::create(scene.fluid.lbm);
     if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
   }
@@ -53,6 +66,7 @@ Simulation::Simulation(const Scene& scene)
     for (const BodyShapeConfig& s : scene_.bodies.shapes) body_shapes_.push_back(s.shape);
   }
   inject_sources();
+  if (distribution_) keep_own_solutes(solutes_, ledger_, *distribution_);
   setup_solute_bodies();
   setup_fluid_bodies();
   add_stages();
@@ -260,6 +274,13 @@ void Simulation::step_solute() {
   const auto step = static_cast<std::uint64_t>(step_ / k);
   const bool kept = fluid_ && k > 1;
   random_walk_step(solutes_, kept ? walk_sampler_ : sampler_, domain_, walk_, step, ledger_);
+  if (distribution_) {
+    const Stopwatch clock;
+    const Migration m = migrate_solutes(solutes_, ledger_, *distribution_);
+    distribution_stats_.migrated += static_cast<double>(m.sent);
+    distribution_stats_.all_to_all += m.all_to_all ? 1 : 0;
+    distribution_stats_.migration_s += clock.seconds();
+  }
   if (solute_bodies_)
     solute_body_stats_.add(
         solute_bodies_->apply(solutes_, poses_before_, body_poses(), step, ledger_));

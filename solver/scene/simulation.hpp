@@ -25,6 +25,7 @@
 #include "solver/rwm/solute_ledger.hpp"
 #include "solver/rwm/solute_particles.hpp"
 #include "solver/rwm/velocity_samplers.hpp"
+#include "solver/scene/distribution.hpp"
 #include "solver/scene/run_summary.hpp"
 #include "solver/scene/scene.hpp"
 #include "solver/scene/scene_output.hpp"
@@ -34,7 +35,12 @@ namespace rwmi::scene {
 
 class Simulation {
  public:
-  explicit Simulation(const Scene& scene);
+  // `distribution`: this rank's part of a distributed run (distribution.hpp; it must outlive
+  // the simulation), null for the whole scene on one rank. Then the grid, the fluid and the
+  // solute are this rank's block, and every array is on the block with its halos.
+  explicit Simulation(const Scene& scene, const Distribution* distribution = nullptr);
+  const Distribution* distribution() const { return distribution_; }
+  const DistributionStats& distribution_stats() const { return distribution_stats_; }
 
   const Scene& scene() const { return scene_; }
   const SoluteParticles& solutes() const { return solutes_; }
@@ -112,6 +118,9 @@ class Simulation {
   [[noreturn]] void throw_failed_solve(const dem::ContactStats& st) const;
 
   Scene scene_;
+  const Distribution* distribution_ = nullptr;
+  std::unique_ptr<HaloExchange> halo_;  // the lattice's halos (distributed runs)
+  DistributionStats distribution_stats_;
   SoluteDomain domain_;
   NodeGrid grid_;
   VelocitySampler sampler_;

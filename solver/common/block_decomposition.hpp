@@ -1,0 +1,65 @@
+#pragma once
+// The Cartesian decomposition of the lattice over the ranks (DESIGN.md, "Beyond one machine").
+// The N_x x N_y x N_z nodes are split into P_x x P_y x P_z blocks, rank r = b_x + P_x (b_y +
+// P_y b_z); block b_a of an axis holds the nodes [floor(b_a N_a / P_a), floor((b_a + 1) N_a /
+// P_a)). Each block side that faces another block (or itself across a periodic seam) carries
+// kHaloLayers layers of the neighbour's nodes: the lattice Boltzmann step of an AA pair of steps
+// reads up to two nodes beyond the block (lbm_solver.hpp, set_halo_exchange), and the random
+// walk's trilinear stencil one.
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace rwmi {
+
+inline constexpr int kHaloLayers = 2;
+
+struct BlockLayout {
+  std::array<int, 3> cells = {1, 1, 1};   // the whole lattice
+  std::array<int, 3> blocks = {1, 1, 1};  // P_a
+  std::array<int, 3> coords = {0, 0, 0};  // this block's b_a
+  std::array<int, 3> first = {0, 0, 0};   // its first interior node (global index)
+  std::array<int, 3> count = {1, 1, 1};   // its interior nodes per axis
+  std::array<int, 3> halo_lo = {0, 0, 0}, halo_hi = {0, 0, 0};  // halo layers per side
+  // The ranks across each side (-1: a domain face, no neighbour); may be this rank itself.
+  std::array<int, 3> rank_lo = {-1, -1, -1}, rank_hi = {-1, -1, -1};
+  int rank = 0;
+
+  // The block with its halos: nodes per axis, and the global index of its node 0 (negative or
+  // beyond the lattice across a periodic seam).
+  std::array<int, 3> extended() const {
+    return {count[0] + halo_lo[0] + halo_hi[0], count[1] + halo_lo[1] + halo_hi[1],
+            count[2] + halo_lo[2] + halo_hi[2]};
+  }
+  std::array<int, 3> extended_first() const {
+    return {first[0] - halo_lo[0], first[1] - halo_lo[1], first[2] - halo_lo[2]};
+  }
+  bool split(int axis) const { return blocks[axis] > 1; }
+  int rank_count() const { return blocks[0] * blocks[1] * blocks[2]; }
+};
+
+// Blocks per axis for `ranks` ranks: among the factorisations P_x P_y P_z = ranks with every
+// block at least kMinBlockNodes nodes wide on a split axis, the one with the smallest halo
+// surface (the nodes exchanged per step); ties prefer splitting z, then y, then x (rows along x
+// stay whole, as in the serial kernel). Throws InputError (key `key`) when none exists.
+inline constexpr int kMinBlockNodes = 2 * kHaloLayers;
+std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
+                                 const std::array<bool, 3>& periodic,
+                                 const std::string& key = "numerics.ranks");
+// Checks a given P (scene key numerics.blocks) against `ranks` and the lattice.
+void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::array<int, 3>& cells,
+                     const std::string& key = "numerics.blocks");
+
+BlockLayout make_block_layout(const std::array<int, 3>& cells, const std::array<bool, 3>& periodic,
+                              const std::array<int, 3>& blocks, int rank);
+
+// The block of axis `axis` holding global node i (0 <= i < cells[axis]).
+int block_of(int i, int cells, int blocks);
+// The rank owning global node (i, j, k).
+int owner_rank(const std::array<int, 3>& node, const std::array<int, 3>& cells,
+               const std::array<int, 3>& blocks);
+
+// "2 x 1 x 2 blocks, block (1, 0, 1) of 60 x 120 x 90 nodes"
+std::string describe(const BlockLayout& layout);
+
+}  // namespace rwmi

@@ -1,0 +1,65 @@
+#include "solver/common/halo_exchange.hpp"
+
+#include <cstring>
+
+namespace rwmi {
+
+std::size_t HaloExchange::slab_bytes(const SoaField& f, int axis, int layers) const {
+  const std::array<int, 3> e = layout_.extended();
+  std::size_t nodes = static_cast<std::size_t>(layers);
+  for (int a = 0; a < 3; ++a)
+    if (a != axis) nodes *= static_cast<std::size_t>(e[a]);
+  return nodes * static_cast<std::size_t>(f.components) * static_cast<std::size_t>(f.value_bytes);
+}
+
+void HaloExchange::copy_slab(const SoaField& f, int axis, int lo, int layers, std::uint8_t* buffer,
+                             bool pack) const {
+  const std::array<int, 3> e = layout_.extended();
+  std::array<int, 3> from = {0, 0, 0}, to = e;
+  from[axis] = lo;
+  to[axis] = lo + layers;
+  const std::size_t vb = static_cast<std::size_t>(f.value_bytes);
+  const std::size_t run = static_cast<std::size_t>(to[0] - from[0]) * vb;
+  auto* base = static_cast<std::uint8_t*>(f.data);
+  std::size_t offset = 0;
+  for (int c = 0; c < f.components; ++c) {
+    std::uint8_t* component = base + static_cast<std::size_t>(c) * f.stride * vb;
+    for (int k = from[2]; k < to[2]; ++k)
+      for (int j = from[1]; j < to[1]; ++j) {
+        const std::size_t n = static_cast<std::size_t>(from[0]) +
+                              static_cast<std::size_t>(e[0]) * (static_cast<std::size_t>(j) +
+                                                                static_cast<std::size_t>(e[1]) * k);
+        std::uint8_t* values = component + n * vb;
+        if (pack)
+          std::memcpy(buffer + offset, values, run);
+        else
+          std::memcpy(values, buffer + offset, run);
+        offset += run;
+      }
+  }
+}
+
+void HaloExchange::exchange(const SoaField& field, int layers) {
+  bytes_sent_ = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (!layout_.split(a)) continue;
+    const std::size_t bytes = slab_bytes(field, a, layers);
+    send_.resize(bytes);
+    recv_.resize(bytes);
+    const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
+    // The first interior layers go down, the hi halo is filled from above; then the reverse.
+    for (int side = 0; side < 2; ++side) {
+      const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
+      const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
+      const int send_from = side == 0 ? lo_halo : end - layers;
+      const int recv_into = side == 0 ? end : lo_halo - layers;
+      if (dest >= 0) copy_slab(field, a, send_from, layers, send_.data(), true);
+      comm_.sendrecv(send_.data(), dest >= 0 ? bytes : 0, dest, recv_.data(),
+                     source >= 0 ? bytes : 0, source, 2 * a + side);
+      if (source >= 0) copy_slab(field, a, recv_into, layers, recv_.data(), false);
+      if (dest >= 0) bytes_sent_ += bytes;
+    }
+  }
+}
+
+}  // namespace rwmi

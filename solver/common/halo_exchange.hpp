@@ -1,0 +1,45 @@
+#pragma once
+// Halo exchange of a structure-of-arrays field on a rank's extended block (block_decomposition
+// .hpp): `components` arrays of `stride` values each, node n = i + X (j + Y k) of the extended
+// X x Y x Z block. For each split axis in the order x, y, z, the `layers` interior layers next
+// to each side go to the neighbour across it and its layers fill the halo; a slab spans the
+// whole extended block in the other axes, so the edges and corners are filled by the later
+// axes (the D3Q19 diagonals need them).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "solver/common/block_decomposition.hpp"
+#include "solver/common/communicator.hpp"
+
+namespace rwmi {
+
+struct SoaField {
+  void* data = nullptr;
+  std::int64_t stride = 0;  // values between two components' arrays
+  int components = 1;
+  int value_bytes = 8;
+};
+
+class HaloExchange {
+ public:
+  HaloExchange(Communicator& comm, const BlockLayout& layout) : comm_(comm), layout_(layout) {}
+  // Fills the halo layers (up to `layers` <= kHaloLayers deep) of `field` from the neighbours.
+  void exchange(const SoaField& field, int layers = kHaloLayers);
+  // Bytes sent by this rank in the last exchange (the bandwidth model).
+  std::size_t bytes_sent() const { return bytes_sent_; }
+
+ private:
+  // The slab of nodes [lo, lo + layers) along `axis`, the whole extended block across it,
+  // copied out of (pack) or into (unpack) `buffer`.
+  void copy_slab(const SoaField& f, int axis, int lo, int layers, std::uint8_t* buffer,
+                 bool pack) const;
+  std::size_t slab_bytes(const SoaField& f, int axis, int layers) const;
+
+  Communicator& comm_;
+  BlockLayout layout_;
+  std::vector<std::uint8_t> send_, recv_;
+  std::size_t bytes_sent_ = 0;
+};
+
+}  // namespace rwmi

@@ -1,0 +1,261 @@
+#include "solver/scene/distribution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "solver/common/error.hpp"
+#include "solver/common/parallel.hpp"
+#include "solver/rwm/solute_domain.hpp"
+
+namespace rwmi::scene {
+
+namespace {
+
+// A distributed run refuses what it cannot do yet, naming the key (issue 17 builds the rest).
+void refuse_unsupported(const Scene& scene, int ranks) {
+  const std::string why = "absent or off in a run on " + std::to_string(ranks) +
+                          " ranks (distributed runs do not support it yet; run on one rank)";
+  if (scene.bodies.enabled) throw InputError("particles", "(present)", why);
+  if (scene.output.render) throw InputError("output.render", "(present)", why);
+  if (scene.output.checkpoint.enabled) throw InputError("output.checkpoint", "(present)", why);
+  if (scene.output.boundary_height.enabled)
+    throw InputError("output.boundary_height", "(present)", why);
+  if (scene.output.dispersion.enabled) throw InputError("output.dispersion", "(present)", why);
+  if (scene.solute.enabled && scene.solute.binning != Binning::kNearestNode)
+    throw InputError("solute.binning", binning_name(scene.solute.binning),
+                     "\"nearest\" in a run on " + std::to_string(ranks) + " ranks");
+  if (scene.output.solute_cloud_subsample > 0)
+    throw InputError("output.solute_cloud.subsample",
+                     std::to_string(scene.output.solute_cloud_subsample), why);
+}
+
+std::array<int, 3> cell_of(const Vec3& p, const NodeGrid& g) {
+  std::array<int, 3> c{};
+  for (int a = 0; a < 3; ++a) {
+    const double q = std::floor((p[a] - g.lo[a]) / g.dx);
+    c[a] = q < 0 ? 0 : (q >= g.n[a] ? g.n[a] - 1 : static_cast<int>(q));
+  }
+  return c;
+}
+
+// A particle on the wire: its position and id.
+struct WireParticle {
+  double x, y, z;
+  std::uint64_t id;
+};
+
+}  // namespace
+
+NodeGrid whole_node_grid(const Scene& scene) {
+  return node_grid_for(scene.domain.solute_domain(), scene.domain.dx);
+}
+
+Distribution make_distribution(const Scene& scene, Communicator& comm) {
+  Distribution d;
+  d.comm = &comm;
+  d.whole = whole_node_grid(scene);
+  const int ranks = comm.size();
+  if (ranks > 1) refuse_unsupported(scene, ranks);
+  const std::array<int, 3> cells = d.whole.n;
+  std::array<int, 3> blocks = scene.numerics.blocks;
+  if (blocks[0] == 0) {
+    blocks = choose_blocks(ranks, cells, d.whole.periodic, "mpirun -np");
+  } else {
+    validate_blocks(blocks, ranks, cells, "numerics.blocks");
+  }
+  d.layout = make_block_layout(cells, d.whole.periodic, blocks, comm.rank());
+  return d;
+}
+
+NodeGrid block_grid(const Distribution& d) {
+  NodeGrid g = d.whole;
+  const BlockLayout& l = d.layout;
+  for (int a = 0; a < 3; ++a) {
+    if (!l.split(a)) continue;
+    g.n[a] = l.extended()[a];
+    g.first[a] = l.extended_first()[a];
+    g.whole[a] = l.cells[a];
+  }
+  return g;
+}
+
+lbm::LbmConfig block_lattice(const lbm::LbmConfig& whole, const Distribution& d) {
+  lbm::LbmConfig c = whole;
+  const BlockLayout& l = d.layout;
+  c.cells = l.extended();
+  c.node_offset = l.extended_first();
+  for (int a = 0; a < 3; ++a) {
+    if (l.rank_lo[a] >= 0) c.faces[2 * a].kind = lbm::BoundaryKind::kBlock;
+    if (l.rank_hi[a] >= 0) c.faces[2 * a + 1].kind = lbm::BoundaryKind::kBlock;
+  }
+  return c;
+}
+
+int owner_of(const Vec3& p, const Distribution& d) {
+  return owner_rank(cell_of(p, d.whole), d.layout.cells, d.layout.blocks);
+}
+
+void keep_own_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d) {
+  std::vector<bool> keep(particles.size());
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    keep[i] = owner_of(particles.position(i), d) == d.layout.rank;
+  particles.remove_if_not(keep);
+  ledger = SoluteLedger{};
+  ledger.record_injected(particles.size());
+}
+
+namespace {
+
+void append(Bytes& out, const SoluteParticles& p, std::size_t i) {
+  const WireParticle w{p.x[i], p.y[i], p.z[i], p.id[i]};
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(&w);
+  out.insert(out.end(), bytes, bytes + sizeof w);
+}
+
+std::size_t unpack(const Bytes& in, SoluteParticles& p) {
+  const std::size_t count = in.size() / sizeof(WireParticle);
+  for (std::size_t k = 0; k < count; ++k) {
+    WireParticle w;
+    std::memcpy(&w, in.data() + k * sizeof w, sizeof w);
+    p.push_back(Vec3(w.x, w.y, w.z), w.id);
+  }
+  return count;
+}
+
+// The block (per axis) holding the cell of p.
+std::array<int, 3> block_coords(const Vec3& p, const Distribution& d) {
+  const std::array<int, 3> c = cell_of(p, d.whole);
+  const BlockLayout& l = d.layout;
+  return {block_of(c[0], l.cells[0], l.blocks[0]), block_of(c[1], l.cells[1], l.blocks[1]),
+          block_of(c[2], l.cells[2], l.blocks[2])};
+}
+
+// How many blocks away along `axis` (across a periodic seam the short way round).
+int block_offset(int to, int from, int blocks, bool periodic) {
+  int s = to - from;
+  if (periodic && blocks > 2) {
+    if (s > blocks / 2) s -= blocks;
+    if (s < -(blocks / 2)) s += blocks;
+  }
+  return s;
+}
+
+// Where particle p goes: 0 it stays (its cell is in this rank's block on every split axis), 1 a
+// neighbouring block, 2 farther (beyond the next block on some axis). Only the split axes are
+// looked at, and a staying particle costs one floor per split axis.
+std::uint8_t destination_class(const Vec3& p, const Distribution& d) {
+  const BlockLayout& l = d.layout;
+  std::uint8_t cls = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (!l.split(a)) continue;
+    const double q = std::floor((p[a] - d.whole.lo[a]) / d.whole.dx);
+    const int c = q < 0 ? 0 : (q >= d.whole.n[a] ? d.whole.n[a] - 1 : static_cast<int>(q));
+    if (c >= l.first[a] && c < l.first[a] + l.count[a]) continue;
+    const int s = block_offset(block_of(c, l.cells[a], l.blocks[a]), l.coords[a], l.blocks[a],
+                               d.whole.periodic[a]);
+    cls = std::max<std::uint8_t>(cls, std::abs(s) > 1 ? 2 : 1);
+  }
+  return cls;
+}
+
+// Everything to its owner at once (MPI_Alltoallv): when some particle moved beyond the next
+// block, which a solute step does only with a velocity near the lattice's own speed.
+void migrate_to_owners(SoluteParticles& movers, SoluteParticles& particles, const Distribution& d) {
+  std::vector<Bytes> out(d.comm->size());
+  for (std::size_t i = 0; i < movers.size(); ++i)
+    append(out[owner_of(movers.position(i), d)], movers, i);
+  const std::vector<Bytes> in = d.comm->exchange(out);
+  for (const Bytes& b : in) unpack(b, particles);
+}
+
+// One axis after the other, to the neighbour across each side (two messages each way: the
+// count, then the particles): a particle that moved diagonally reaches its block through the
+// later axes, as the lattice's halos do. `movers` holds those that left this block.
+void migrate_to_neighbours(SoluteParticles& movers, SoluteParticles& particles,
+                           const Distribution& d) {
+  const BlockLayout& l = d.layout;
+  for (int a = 0; a < 3; ++a) {
+    if (!l.split(a)) continue;
+    Bytes out[2];  // to the lower, the higher neighbour
+    std::vector<bool> keep(movers.size(), true);
+    for (std::size_t i = 0; i < movers.size(); ++i) {
+      const int s = block_offset(block_coords(movers.position(i), d)[a], l.coords[a], l.blocks[a],
+                                 d.whole.periodic[a]);
+      if (s == 0) continue;
+      append(out[s < 0 ? 0 : 1], movers, i);
+      keep[i] = false;
+    }
+    movers.remove_if_not(keep);
+    for (int side = 0; side < 2; ++side) {
+      const int dest = side == 0 ? l.rank_lo[a] : l.rank_hi[a];
+      const int source = side == 0 ? l.rank_hi[a] : l.rank_lo[a];
+      std::uint64_t count = out[side].size(), incoming = 0;
+      d.comm->sendrecv(&count, dest >= 0 ? sizeof count : 0, dest, &incoming,
+                       source >= 0 ? sizeof incoming : 0, source, 100 + 2 * a + side);
+      Bytes in(source >= 0 ? incoming : 0);
+      d.comm->sendrecv(out[side].data(), dest >= 0 ? out[side].size() : 0, dest, in.data(),
+                       in.size(), source, 200 + 2 * a + side);
+      unpack(in, movers);  // on, if it must cross a later axis too
+    }
+  }
+  for (std::size_t i = 0; i < movers.size(); ++i)
+    particles.push_back(movers.position(i), movers.id[i]);
+}
+
+}  // namespace
+
+Migration migrate_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d) {
+  // One parallel pass classifies every particle; the few that leave are taken out.
+  const std::size_t before = particles.size();
+  const auto n = static_cast<index_t>(particles.size());
+  std::vector<std::uint8_t> cls(particles.size());
+  for_each_particle(n, [&](index_t i) { cls[i] = destination_class(particles.position(i), d); });
+  SoluteParticles movers;
+  std::vector<bool> keep(particles.size(), true);
+  double far = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (cls[i] == 0) continue;
+    far = std::max(far, cls[i] == 2 ? 1.0 : 0.0);
+    movers.push_back(particles.position(i), particles.id[i]);
+    keep[i] = false;
+  }
+  if (!movers.empty()) particles.remove_if_not(keep);
+  d.comm->max(&far, 1);  // every rank takes the same path
+  const std::size_t leaving = movers.size();
+  if (far > 0)
+    migrate_to_owners(movers, particles, d);
+  else
+    migrate_to_neighbours(movers, particles, d);
+  // Transfers: what left goes off this rank's books, what came goes on them (the count moves
+  // with the particles, so each rank balances and the sums over the ranks are one rank's).
+  const auto gained =
+      static_cast<std::int64_t>(particles.size()) - static_cast<std::int64_t>(before);
+  ledger.injected = static_cast<std::uint64_t>(static_cast<std::int64_t>(ledger.injected) + gained);
+  ledger.present = static_cast<std::uint64_t>(static_cast<std::int64_t>(ledger.present) + gained);
+  return {leaving, far > 0};
+}
+
+SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm) {
+  // Counts below 2^53: exact as doubles.
+  std::array<double, 10> all = {static_cast<double>(mine.injected),
+                                static_cast<double>(mine.present),
+                                static_cast<double>(mine.removed)};
+  all[3] = mine.underflow ? 1.0 : 0.0;
+  for (int f = 0; f < 6; ++f) all[4 + f] = static_cast<double>(mine.left[f]);
+  comm.sum(all.data(), static_cast<int>(all.size()));
+  SoluteLedger sum;
+  sum.injected = static_cast<std::uint64_t>(all[0]);
+  sum.present = static_cast<std::uint64_t>(all[1]);
+  sum.removed = static_cast<std::uint64_t>(all[2]);
+  sum.underflow = all[3] > 0;
+  for (int f = 0; f < 6; ++f) sum.left[f] = static_cast<std::uint64_t>(all[4 + f]);
+  return sum;
+}
+
+double sum_over_ranks(double value, Communicator& comm) {
+  comm.sum(&value, 1);
+  return value;
+}
+
+}  // namespace rwmi::scene

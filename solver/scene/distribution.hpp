@@ -1,0 +1,77 @@
+#pragma once
+// A scene on several ranks (DESIGN.md, "Beyond one machine"; `mpirun -np N rwmi run SCENE`):
+// the lattice is split into a Cartesian grid of blocks, one per rank, each with two halo layers
+// on the sides it shares with another block (solver/common/block_decomposition.hpp). A rank
+// owns:
+//   - its block of the lattice Boltzmann fluid, a lattice of the block's nodes with its halos
+//     whose shared sides are faces of kind kBlock (no links); the halos are refreshed before
+//     every AA pair of steps (LbmSolver::set_population_exchange), so the interior evolves bit
+//     for bit as on one rank;
+//   - the solute particles in its block's cells. Each is moved as on one rank (its random
+//     numbers are keyed by its id and the step; the trilinear stencil is the whole grid's,
+//     shifted into the block), then handed to the rank of its new cell with its id.
+// What is not distributed yet is refused with an InputError naming the key: bodies (the DEM and
+// both couplings), in-situ snapshots and the other observers, checkpoints, cloud-in-cell binning
+// and a subsampled solute cloud.
+#include <array>
+#include <memory>
+
+#include "solver/common/block_decomposition.hpp"
+#include "solver/common/communicator.hpp"
+#include "solver/common/halo_exchange.hpp"
+#include "solver/lbm/lbm_config.hpp"
+#include "solver/rwm/node_grid.hpp"
+#include "solver/rwm/solute_ledger.hpp"
+#include "solver/rwm/solute_particles.hpp"
+#include "solver/scene/scene.hpp"
+
+namespace rwmi::scene {
+
+// What a rank spent on the distribution so far.
+struct DistributionStats {
+  double halo_exchange_s = 0.0;  // the lattice's halo exchanges (inside the fluid stage)
+  double halo_bytes = 0.0;       // bytes this rank sent in them
+  long long halo_exchanges = 0;
+  double migration_s = 0.0;  // handing solute to other ranks (inside the solute stage)
+  double migrated = 0.0;     // solute particles this rank sent
+  long long all_to_all = 0;  // hand-overs that took the all-to-all fallback
+};
+
+struct Distribution {
+  Communicator* comm = nullptr;
+  BlockLayout layout;
+  NodeGrid whole;  // the whole lattice's node grid
+};
+
+// The decomposition of `scene` over comm.size() ranks (numerics.blocks, or chosen); throws
+// InputError for what a distributed run does not support yet.
+Distribution make_distribution(const Scene& scene, Communicator& comm);
+// The whole scene's node grid (the lattice's, or the solute's binning grid).
+NodeGrid whole_node_grid(const Scene& scene);
+
+// This rank's block of the node grid, with its halos (NodeGrid::first, whole).
+NodeGrid block_grid(const Distribution& d);
+// This rank's block of the lattice: its nodes with halos, kBlock faces on the shared sides.
+lbm::LbmConfig block_lattice(const lbm::LbmConfig& whole, const Distribution& d);
+
+// The rank whose block holds the cell of position p (positions already inside the domain).
+int owner_of(const Vec3& p, const Distribution& d);
+// Keeps the particles of this rank's cells (after every rank injected the same sources), and
+// books them as this rank's injected particles.
+void keep_own_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d);
+// Sends every particle that left this rank's block to the rank of its cell, with its id, and
+// receives those that entered; the ledger books them as transfers (injected and present move
+// with the particle, so each rank balances and the sums over the ranks are those of one rank).
+// Normally to the neighbours only, one axis after the other (12 messages); when a particle
+// moved beyond the next block on some rank (one max-reduction tells), to every owner at once.
+struct Migration {
+  std::size_t sent = 0;     // particles that left this rank's block
+  bool all_to_all = false;  // the fallback was taken
+};
+Migration migrate_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d);
+
+// The ledger of the whole run: every count summed over the ranks (in rank order).
+SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm);
+double sum_over_ranks(double value, Communicator& comm);
+
+}  // namespace rwmi::scene

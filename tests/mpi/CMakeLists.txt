@@ -1,0 +1,37 @@
+# Distributed runs (issue 17): built and run only where MPI is (RWMI_MPI and libopenmpi-dev).
+# Each check runs on 2 and on 4 ranks (oversubscribed on a 2-core machine), one thread each.
+if(NOT (RWMI_MPI AND MPI_CXX_FOUND))
+  return()
+endif()
+
+add_executable(test_distributed_equivalence test_distributed_equivalence.cpp)
+target_link_libraries(test_distributed_equivalence PRIVATE rwmi::scene GTest::gtest_main)
+target_compile_definitions(test_distributed_equivalence PRIVATE
+  RWMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(rwmi_compare_outputs compare_outputs.cpp)
+target_link_libraries(rwmi_compare_outputs PRIVATE rwmi_options VTK::IOXML VTK::CommonDataModel)
+
+# mpiexec as root (CI) needs Open MPI's two consent variables; --oversubscribe lets 4 ranks
+# share 2 cores.
+set(RWMI_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+foreach(ranks 2 4)
+  add_test(NAME mpi.equivalence.${ranks}_ranks
+    COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+            $<TARGET_FILE:test_distributed_equivalence>)
+  set_tests_properties(mpi.equivalence.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+  # The command line: mpirun -np N rwmi run, its .pvti / .pvtp / .pvd read back by VTK's
+  # parallel readers and compared with the one-rank run's files.
+  add_test(NAME mpi.run_outputs.${ranks}_ranks
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh $<TARGET_FILE:rwmi>
+            $<TARGET_FILE:rwmi_compare_outputs> ${MPIEXEC_EXECUTABLE} ${ranks}
+            ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/run_${ranks})
+  set_tests_properties(mpi.run_outputs.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+endforeach()
+add_test(NAME mpi.refusals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_refusals.sh $<TARGET_FILE:rwmi> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/refusals)
+set_tests_properties(mpi.refusals PROPERTIES LABELS "unit;mpi" ENVIRONMENT "${RWMI_MPI_ENV}"
+  TIMEOUT 120)

@@ -1,0 +1,141 @@
+// rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR: reads every step of the one-rank run's
+// fields.pvd / solute.pvd (.vti, .vtp) and of the distributed run's (.pvti, .pvtp, read by VTK's
+// parallel XML readers, as ParaView does), and compares them: the same whole extent, origin and
+// spacing; every point array value for value; every solute particle's position, matched by
+// particle_id. Prints one line per file and exits 1 on any difference (0 when all agree).
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLImageDataReader.h>
+#include <vtkXMLPImageDataReader.h>
+#include <vtkXMLPPolyDataReader.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace {
+
+std::vector<std::string> pvd_files(const std::string& pvd) {
+  std::ifstream in(pvd);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  std::vector<std::string> files;
+  const std::regex file("file=\"([^\"]+)\"");
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), file); it != std::sregex_iterator(); ++it)
+    files.push_back((*it)[1]);
+  return files;
+}
+
+int compare_images(const std::string& a_path, const std::string& b_path) {
+  vtkNew<vtkXMLImageDataReader> a;
+  a->SetFileName(a_path.c_str());
+  a->Update();
+  vtkNew<vtkXMLPImageDataReader> b;
+  b->SetFileName(b_path.c_str());
+  b->Update();
+  vtkImageData* ia = a->GetOutput();
+  vtkImageData* ib = b->GetOutput();
+  int ea[6], eb[6];
+  ia->GetExtent(ea);
+  ib->GetExtent(eb);
+  int bad = 0;
+  for (int k = 0; k < 6; ++k) bad += ea[k] != eb[k];
+  double oa[3], ob[3], sa[3], sb[3];
+  ia->GetOrigin(oa);
+  ib->GetOrigin(ob);
+  ia->GetSpacing(sa);
+  ib->GetSpacing(sb);
+  for (int k = 0; k < 3; ++k) bad += (oa[k] != ob[k]) + (sa[k] != sb[k]);
+  const int arrays = ia->GetPointData()->GetNumberOfArrays();
+  long long values = 0, differ = 0;
+  for (int n = 0; n < arrays; ++n) {
+    vtkDataArray* x = ia->GetPointData()->GetArray(n);
+    vtkDataArray* y = ib->GetPointData()->GetArray(x->GetName());
+    if (!y || y->GetNumberOfTuples() != x->GetNumberOfTuples() ||
+        y->GetNumberOfComponents() != x->GetNumberOfComponents()) {
+      std::printf("  array %s missing or of another size\n", x->GetName());
+      ++bad;
+      continue;
+    }
+    for (vtkIdType t = 0; t < x->GetNumberOfTuples(); ++t)
+      for (int c = 0; c < x->GetNumberOfComponents(); ++c) {
+        ++values;
+        if (x->GetComponent(t, c) != y->GetComponent(t, c)) ++differ;
+      }
+  }
+  std::printf("%s vs %s: %d arrays, %lld values, %lld differ%s\n", a_path.c_str(), b_path.c_str(),
+              arrays, values, differ, bad ? ", geometry or arrays differ" : "");
+  return (differ > 0 || bad > 0 || arrays == 0) ? 1 : 0;
+}
+
+int compare_clouds(const std::string& a_path, const std::string& b_path) {
+  vtkNew<vtkXMLPolyDataReader> a;
+  a->SetFileName(a_path.c_str());
+  a->Update();
+  vtkNew<vtkXMLPPolyDataReader> b;
+  b->SetFileName(b_path.c_str());
+  b->Update();
+  vtkPolyData* pa = a->GetOutput();
+  vtkPolyData* pb = b->GetOutput();
+  vtkDataArray* ida = pa->GetPointData()->GetArray("particle_id");
+  vtkDataArray* idb = pb->GetPointData()->GetArray("particle_id");
+  if (!ida || !idb) {
+    std::printf("%s vs %s: no particle_id\n", a_path.c_str(), b_path.c_str());
+    return 1;
+  }
+  std::unordered_map<long long, vtkIdType> where;
+  for (vtkIdType p = 0; p < pa->GetNumberOfPoints(); ++p)
+    where[static_cast<long long>(ida->GetComponent(p, 0))] = p;
+  long long differ = 0, missing = 0;
+  for (vtkIdType p = 0; p < pb->GetNumberOfPoints(); ++p) {
+    const auto it = where.find(static_cast<long long>(idb->GetComponent(p, 0)));
+    if (it == where.end()) {
+      ++missing;
+      continue;
+    }
+    double xa[3], xb[3];
+    pa->GetPoint(it->second, xa);
+    pb->GetPoint(p, xb);
+    if (xa[0] != xb[0] || xa[1] != xb[1] || xa[2] != xb[2]) ++differ;
+  }
+  const bool count_differs = pa->GetNumberOfPoints() != pb->GetNumberOfPoints();
+  std::printf("%s vs %s: %lld / %lld particles, %lld positions differ, %lld ids unknown\n",
+              a_path.c_str(), b_path.c_str(), static_cast<long long>(pb->GetNumberOfPoints()),
+              static_cast<long long>(pa->GetNumberOfPoints()), differ, missing);
+  return (differ > 0 || missing > 0 || count_differs || pa->GetNumberOfPoints() == 0) ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR\n");
+    return 2;
+  }
+  const std::string serial = argv[1], parallel = argv[2];
+  int failures = 0;
+  const auto fa = pvd_files(serial + "/fields.pvd"), fb = pvd_files(parallel + "/fields.pvd");
+  const auto sa = pvd_files(serial + "/solute.pvd"), sb = pvd_files(parallel + "/solute.pvd");
+  if (fa.size() != fb.size() || sa.size() != sb.size() || fa.empty() || sa.empty()) {
+    std::printf("the .pvd collections differ in length (fields %zu / %zu, solute %zu / %zu)\n",
+                fa.size(), fb.size(), sa.size(), sb.size());
+    return 1;
+  }
+  for (std::size_t k = 0; k < fa.size(); ++k)
+    failures += compare_images(serial + "/" + fa[k], parallel + "/" + fb[k]);
+  for (std::size_t k = 0; k < sa.size(); ++k)
+    failures += compare_clouds(serial + "/" + sa[k], parallel + "/" + sb[k]);
+  std::printf("%d of %zu files differ\n", failures, fa.size() + sa.size());
+  return failures == 0 ? 0 : 1;
+}
