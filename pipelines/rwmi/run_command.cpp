@@ -56,9 +56,6 @@ int run(const RunArguments& args) {
   // Under mpirun: every rank runs its block; rank 0 alone logs (distribution.hpp).
   Communicator& world = world_communicator();
   if (world.size() > 1) {
-    if (!args.restart.empty())
-      throw InputError("--restart", "\"" + args.restart + "\"",
-                       "a run on one rank (distributed runs write no checkpoints yet)");
     options.comm = &world;
     // What a distributed run cannot do is refused before anything is written.
     scene::make_distribution(scene, world);

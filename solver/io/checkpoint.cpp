@@ -267,7 +267,8 @@ std::string CheckpointStore::folder_name(long long step) {
 }
 
 void CheckpointStore::write(long long step, const std::string& scene_json,
-                            const std::vector<CheckpointSection>& sections) {
+                            const std::vector<CheckpointSection>& sections,
+                            const std::function<void()>& before_removing) {
   std::error_code error;
   fs::create_directories(folder_, error);
   if (!fs::is_directory(folder_))  // e.g. a file where the folder should be: not writable
@@ -301,6 +302,7 @@ void CheckpointStore::write(long long step, const std::string& scene_json,
     fs::remove_all(temporary, error);
     throw;
   }
+  if (before_removing) before_removing();
   remove_older();
 }
 
@@ -336,25 +338,54 @@ void remove_checkpoints(const fs::path& output_dir) {
   }
 }
 
-Checkpoint read_newest_checkpoint(const fs::path& dir) {
-  const fs::path folder = dir.filename() == "checkpoints" || !fs::is_directory(dir / "checkpoints")
-                              ? dir
-                              : dir / "checkpoints";
-  const auto found = final_folders(folder);
-  if (found.empty())
-    throw InputError("--restart", "\"" + dir.string() + "\"",
-                     "an output folder holding a complete checkpoint (checkpoints/step_<N>/, "
-                     "written with output.checkpoint); none found in \"" +
-                         folder.string() + "\"");
+namespace {
+
+fs::path checkpoints_folder(const fs::path& dir) {
+  return dir.filename() == "checkpoints" || !fs::is_directory(dir / "checkpoints")
+             ? dir
+             : dir / "checkpoints";
+}
+
+// The checkpoint in `found` (a final folder) read and checked.
+Checkpoint read_checkpoint_folder(long long step, const fs::path& folder) {
   Checkpoint c;
-  c.step = found.back().first;
-  c.folder = found.back().second;
+  c.step = step;
+  c.folder = folder;
   c.sections = decode_checkpoint(read_bytes(c.state_file()), c.state_file());
   const fs::path scene = c.folder / kSceneFile;
   std::ifstream in(scene, std::ios::binary);
   if (!in) refuse(scene, "cannot be read");
   c.scene_json.assign(std::istreambuf_iterator<char>(in), {});
   return c;
+}
+
+}  // namespace
+
+std::vector<long long> complete_checkpoint_steps(const fs::path& dir) {
+  std::vector<long long> steps;
+  for (const auto& f : final_folders(checkpoints_folder(dir))) steps.push_back(f.first);
+  return steps;
+}
+
+Checkpoint read_newest_checkpoint(const fs::path& dir) {
+  const fs::path folder = checkpoints_folder(dir);
+  const auto found = final_folders(folder);
+  if (found.empty())
+    throw InputError("--restart", "\"" + dir.string() + "\"",
+                     "an output folder holding a complete checkpoint (checkpoints/step_<N>/, "
+                     "written with output.checkpoint); none found in \"" +
+                         folder.string() + "\"");
+  return read_checkpoint_folder(found.back().first, found.back().second);
+}
+
+Checkpoint read_checkpoint_of_step(const fs::path& dir, long long step) {
+  const fs::path folder = checkpoints_folder(dir);
+  for (const auto& f : final_folders(folder))
+    if (f.first == step) return read_checkpoint_folder(step, f.second);
+  throw InputError("--restart", "\"" + dir.string() + "\"",
+                   "an output folder holding the complete checkpoint of step " +
+                       std::to_string(step) + " (the newest step every rank completed); not in \"" +
+                       folder.string() + "\"");
 }
 
 }  // namespace rwmi::io

@@ -12,6 +12,7 @@
 // name is complete. Older checkpoints are removed only after that, keeping the newest `keep`.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,12 @@ class CheckpointStore {
   CheckpointStore(const std::filesystem::path& output_dir, int keep);
   // Writes the checkpoint of `step` completely, then removes the older ones beyond `keep`.
   // Throws OutputError (exit 2 when the folder cannot be written, 1 when the disk is full).
+  // `before_removing` runs once the new checkpoint is complete and before the older ones go:
+  // a distributed run waits there for every rank's (so that a step complete on all of them
+  // always remains).
   void write(long long step, const std::string& scene_json,
-             const std::vector<CheckpointSection>& sections);
+             const std::vector<CheckpointSection>& sections,
+             const std::function<void()>& before_removing = {});
   const std::filesystem::path& folder() const { return folder_; }
   static std::string folder_name(long long step);  // "step_00000100"
 
@@ -78,5 +83,9 @@ void remove_checkpoints(const std::filesystem::path& output_dir);
 // read and checked. InputError (exit 2) when there is none, or when the newest one is
 // truncated, corrupt or foreign (naming the file).
 Checkpoint read_newest_checkpoint(const std::filesystem::path& dir);
+// The steps of the complete checkpoints under `dir` (as above), ascending; empty when none.
+std::vector<long long> complete_checkpoint_steps(const std::filesystem::path& dir);
+// The complete checkpoint of `step` under `dir`, read and checked (InputError as above).
+Checkpoint read_checkpoint_of_step(const std::filesystem::path& dir, long long step);
 
 }  // namespace rwmi::io

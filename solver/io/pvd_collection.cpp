@@ -21,12 +21,13 @@ void PvdCollection::save_state(StateWriter& out) const {
   }
 }
 
-void PvdCollection::restore_state(StateReader& in) {
+void PvdCollection::restore_state(StateReader& in, bool rewrite_file) {
   entries_.resize(in.get_length(16));
   for (Entry& entry : entries_) {
     entry.time_s = in.get<double>();
     entry.file = in.get_string();
   }
+  if (!rewrite_file) return;
   if (!entries_.empty()) {
     write_text_atomically(path_, xml());
   } else {

@@ -27,7 +27,9 @@ class PvdCollection {
   // Checkpoints: the entries; restore_state rewrites the file with exactly them (a restart
   // forgets the entries written after the checkpoint until it writes them again).
   void save_state(StateWriter& out) const;
-  void restore_state(StateReader& in);
+  // `rewrite_file` false: the entries only (a rank of a distributed run other than rank 0,
+  // which does not own the file).
+  void restore_state(StateReader& in, bool rewrite_file = true);
 
  private:
   std::filesystem::path path_;

@@ -167,10 +167,16 @@ std::vector<io::CheckpointSection> checkpoint_sections(const Simulation& sim,
 std::optional<io::Checkpoint> restore_simulation(Simulation& sim, const RunOptions& options,
                                                  const fs::path& dir, double& wall_before) {
   if (!options.restart_dir) return std::nullopt;
-  io::Checkpoint restart = load_restart(sim.scene(), *options.restart_dir);
+  // A distributed run: each rank its own state, of the newest step every rank completed.
+  const bool distributed = sim.distribution() != nullptr;
+  io::Checkpoint restart = distributed
+                               ? load_restart(sim.scene(), *options.restart_dir, *options.comm)
+                               : load_restart(sim.scene(), *options.restart_dir);
   read_section(restart, "simulation", [&](StateReader& in) { sim.restore_state(in); });
   read_section(restart, "run", [&](StateReader& in) { wall_before = in.get<double>(); });
-  remove_stale_temporaries(dir);
+  // Every rank writes its pieces under its own temporary names: rank 0 clears the folder's
+  // stale ones before any rank writes again (the first step's exchange orders them).
+  if (!distributed || sim.distribution()->layout.rank == 0) remove_stale_temporaries(dir);
   if (options.log)
     std::fprintf(options.log, "restart: continuing from %s (step %lld)\n",
                  restart.folder.string().c_str(), restart.step);
@@ -248,10 +254,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   else
     outputs_holder.emplace(sim, plan, dir, all_observers);
   RunOutputs& outputs = *outputs_holder;
-  RunCheckpoints checkpoints(scene, dir, sim.stages());
+  RunCheckpoints checkpoints(scene, dir, sim.stages(), distribution ? options.comm : nullptr);
   if (root) io::write_text_atomically(dir / "scene.json", scene.source.dump(2) + "\n");
   if (!restart) {
-    if (root) io::remove_checkpoints(dir);  // an earlier run's: they would not match the files
+    // An earlier run's: they would not match the new files.
+    if (root) io::remove_checkpoints(dir);
+    if (distribution) io::remove_checkpoints(rank_folder(dir, distribution->layout.rank));
     outputs.at_step();
   }
   ProgressReporter progress(scene.numerics.steps, scene.numerics.dt,

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <set>
 
 #include "solver/common/error.hpp"
@@ -64,8 +65,9 @@ void check_restart_scene(const json& stored, const json& now) {
   compare(stored, now, "");
 }
 
-io::Checkpoint load_restart(const Scene& scene, const fs::path& dir) {
-  io::Checkpoint checkpoint = io::read_newest_checkpoint(dir);
+namespace {
+
+io::Checkpoint checked_against(const Scene& scene, io::Checkpoint checkpoint) {
   const json stored = json::parse(checkpoint.scene_json, nullptr, false);
   if (stored.is_discarded())
     throw InputError("--restart", "\"" + (checkpoint.folder / "scene.json").string() + "\"",
@@ -76,6 +78,32 @@ io::Checkpoint load_restart(const Scene& scene, const fs::path& dir) {
                      ">= " + std::to_string(checkpoint.step) + ", the step of the checkpoint " +
                          checkpoint.folder.string());
   return checkpoint;
+}
+
+}  // namespace
+
+io::Checkpoint load_restart(const Scene& scene, const fs::path& dir) {
+  return checked_against(scene, io::read_newest_checkpoint(dir));
+}
+
+fs::path rank_folder(const fs::path& dir, int rank) {
+  char name[16];
+  std::snprintf(name, sizeof name, "r%04d", rank);
+  return dir / "ranks" / name;
+}
+
+io::Checkpoint load_restart(const Scene& scene, const fs::path& dir, Communicator& comm) {
+  const fs::path mine = rank_folder(dir, comm.rank());
+  const std::vector<long long> steps = io::complete_checkpoint_steps(mine);
+  // The newest step complete on every rank: the smallest of the ranks' newest.
+  double newest = steps.empty() ? 1.0 : -static_cast<double>(steps.back());
+  comm.max(&newest, 1);
+  if (newest > 0)  // some rank has none
+    throw InputError("--restart", "\"" + dir.string() + "\"",
+                     "the output folder of a distributed run with output.checkpoint, holding a "
+                     "complete checkpoint in ranks/r<rank>/checkpoints/ for each of the " +
+                         std::to_string(comm.size()) + " ranks");
+  return checked_against(scene, io::read_checkpoint_of_step(mine, static_cast<long long>(-newest)));
 }
 
 void read_section(const io::Checkpoint& checkpoint, const std::string& name,
@@ -106,12 +134,13 @@ void remove_stale_temporaries(const fs::path& dir) {
   }
 }
 
-RunCheckpoints::RunCheckpoints(const Scene& scene, const fs::path& dir, StageTable& stages)
-    : scene_(scene), stages_(stages) {
+RunCheckpoints::RunCheckpoints(const Scene& scene, const fs::path& dir, StageTable& stages,
+                               Communicator* comm)
+    : scene_(scene), stages_(stages), comm_(comm) {
   const CheckpointConfig& c = scene.output.checkpoint;
   if (!c.enabled) return;
   schedule_.emplace(scene.numerics.steps, scene.numerics.dt, c.every_steps, c.every_time);
-  store_.emplace(dir, c.keep);
+  store_.emplace(comm ? rank_folder(dir, comm->rank()) : dir, c.keep);
   stage_ = stages_.add("checkpoint");
 }
 
@@ -122,7 +151,9 @@ bool RunCheckpoints::due(long long step) const {
 void RunCheckpoints::write(long long step,
                            const std::function<std::vector<io::CheckpointSection>()>& save) {
   Stopwatch clock;
-  store_->write(step, scene_.source.dump(2) + "\n", save());
+  // A distributed run: no rank removes its older checkpoint before every rank has this one.
+  const std::function<void()> wait = [this] { comm_->barrier(); };
+  store_->write(step, scene_.source.dump(2) + "\n", save(), comm_ ? wait : std::function<void()>{});
   last_seconds_ = clock.seconds();
   stages_.record(stage_, last_seconds_);
 }

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/common/communicator.hpp"
 #include "solver/io/checkpoint.hpp"
 #include "solver/scene/output_schedule.hpp"
 #include "solver/scene/scene.hpp"
@@ -26,6 +27,12 @@ void check_restart_scene(const nlohmann::json& stored, const nlohmann::json& now
 // The newest complete checkpoint in `dir`, checked against `scene` (InputError, exit 2: none,
 // truncated, corrupt, foreign, another scene, or a step beyond numerics.steps).
 io::Checkpoint load_restart(const Scene& scene, const std::filesystem::path& dir);
+// The same for a rank of a distributed run: from its own folder (rank_folder), the newest step
+// that every rank completed.
+io::Checkpoint load_restart(const Scene& scene, const std::filesystem::path& dir,
+                            Communicator& comm);
+// Where a rank of a distributed run keeps its checkpoints: DIR/ranks/r<rank>/checkpoints/.
+std::filesystem::path rank_folder(const std::filesystem::path& dir, int rank);
 
 // Reads a section with `read`, turning a StateError (truncated, another scene) into an
 // InputError naming the checkpoint file and the section.
@@ -40,7 +47,10 @@ class RunCheckpoints {
  public:
   // Nothing is written unless the scene has output.checkpoint. Adds the "checkpoint" row to
   // `stages` when it has.
-  RunCheckpoints(const Scene& scene, const std::filesystem::path& dir, StageTable& stages);
+  // With `comm` (a distributed run) each rank writes its own state to rank_folder(dir, rank)
+  // and waits for every rank's before removing older checkpoints.
+  RunCheckpoints(const Scene& scene, const std::filesystem::path& dir, StageTable& stages,
+                 Communicator* comm = nullptr);
   bool due(long long step) const;
   // Writes the checkpoint of `step`: the sections `save` produces and the scene as run (timed
   // together into the "checkpoint" row).
@@ -52,6 +62,7 @@ class RunCheckpoints {
   std::optional<OutputSchedule> schedule_;
   std::optional<io::CheckpointStore> store_;
   StageTable& stages_;
+  Communicator* comm_ = nullptr;
   int stage_ = -1;
   double last_seconds_ = 0.0;
 };

@@ -103,8 +103,10 @@ void SceneOutput::save_state(StateWriter& out) const {
 }
 
 void SceneOutput::restore_state(StateReader& in) {
-  fields_pvd_.restore_state(in);
-  particles_pvd_.restore_state(in);
+  // On a distributed run rank 0 owns the .pvd files (the others' lists are empty).
+  const bool owner = !distribution_ || distribution_->layout.rank == 0;
+  fields_pvd_.restore_state(in, owner);
+  particles_pvd_.restore_state(in, owner);
   files_written_ = in.get<std::int64_t>();
 }
 

@@ -104,6 +104,11 @@ std::uint8_t parts_of(bool fluid, bool dem, bool fluid_bodies, bool solute_bodie
 
 void Simulation::save_state(StateWriter& out) const {
   out.put<std::int64_t>(step_);
+  // The decomposition: a rank's state is its block's, restored only on the same split.
+  const BlockLayout one_rank;
+  const BlockLayout& l = distribution_ ? distribution_->layout : one_rank;
+  for (int a = 0; a < 3; ++a) out.put<std::int32_t>(l.blocks[a]);
+  out.put<std::int32_t>(l.rank);
   out.put(parts_of(fluid_ != nullptr, dem_ != nullptr, fluid_bodies_ != nullptr,
                    solute_bodies_ != nullptr));
   if (fluid_) fluid_->save_state(out);
@@ -130,6 +135,18 @@ void Simulation::restore_state(StateReader& in) {
   if (step < 0 || step > scene_.numerics.steps)
     in.fail("its step " + std::to_string(step) +
             " is beyond numerics.steps = " + std::to_string(scene_.numerics.steps));
+  const BlockLayout one_rank;
+  const BlockLayout& l = distribution_ ? distribution_->layout : one_rank;
+  std::array<std::int32_t, 4> split{};
+  for (auto& v : split) v = in.get<std::int32_t>();
+  if (split[0] != l.blocks[0] || split[1] != l.blocks[1] || split[2] != l.blocks[2] ||
+      split[3] != l.rank)
+    in.fail("it holds rank " + std::to_string(split[3]) + " of " + std::to_string(split[0]) +
+            " x " + std::to_string(split[1]) + " x " + std::to_string(split[2]) +
+            " blocks, this run is rank " + std::to_string(l.rank) + " of " +
+            std::to_string(l.blocks[0]) + " x " + std::to_string(l.blocks[1]) + " x " +
+            std::to_string(l.blocks[2]) +
+            " (restart on as many ranks, with the same numerics.blocks)");
   in.expect(in.get<std::uint8_t>(),
             parts_of(fluid_ != nullptr, dem_ != nullptr, fluid_bodies_ != nullptr,
                      solute_bodies_ != nullptr),

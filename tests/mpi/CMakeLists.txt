@@ -29,9 +29,24 @@ foreach(ranks 2 4)
             ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/run_${ranks})
   set_tests_properties(mpi.run_outputs.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
     ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+  # Checkpoints per rank: a run cut at 200 steps and restarted ends byte-identical.
+  add_test(NAME mpi.restart.${ranks}_ranks
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh $<TARGET_FILE:rwmi>
+            ${MPIEXEC_EXECUTABLE} ${ranks} ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json
+            ${CMAKE_CURRENT_BINARY_DIR}/restart_${ranks})
+  set_tests_properties(mpi.restart.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
 endforeach()
 add_test(NAME mpi.refusals
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_refusals.sh $<TARGET_FILE:rwmi> ${MPIEXEC_EXECUTABLE}
           ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/refusals)
 set_tests_properties(mpi.refusals PROPERTIES LABELS "unit;mpi" ENVIRONMENT "${RWMI_MPI_ENV}"
   TIMEOUT 120)
+
+# ParaView 5.11 opens the 2-rank run's .pvd / .pvti / .pvtp series (full tier: scripts/dev full
+# installs ParaView; skipped without it).
+add_test(NAME mpi.paraview_opens_the_parallel_series
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.sh $<TARGET_FILE:rwmi> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/paraview)
+set_tests_properties(mpi.paraview_opens_the_parallel_series PROPERTIES LABELS "full;mpi"
+  ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)

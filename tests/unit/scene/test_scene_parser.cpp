@@ -321,3 +321,19 @@ TEST(SceneText, SyntaxErrorIsAnInputError) {
     EXPECT_TRUE(contains(e.value(), "parse error")) << e.what();
   }
 }
+
+// numerics.blocks (distributed runs): three whole numbers of blocks per axis; its product is
+// checked against the rank count when a distributed run starts (tests/mpi: mpi.refusals).
+TEST(SceneParser, BlocksAreThreePositiveWholeNumbers) {
+  for (const char* bad :
+       {"numerics.blocks=[1, 2]", "numerics.blocks=[1, 0, 2]", "numerics.blocks=[1.5, 1, 1]",
+        "numerics.blocks=\"auto\"", "numerics.blocks=[1, 1, 70000]"}) {
+    const InputError e = error_of_override(bad);
+    EXPECT_EQ(e.key(), "numerics.blocks") << bad;
+    EXPECT_TRUE(contains(e.valid(), "blocks per axis")) << e.what();
+  }
+  json scene = valid_scene();
+  scene["numerics"]["blocks"] = {1, 2, 1};
+  EXPECT_EQ(build_scene(scene, ".").numerics.blocks, (std::array<int, 3>{1, 2, 1}));
+  EXPECT_EQ(build_scene(valid_scene(), ".").numerics.blocks, (std::array<int, 3>{0, 0, 0}));
+}
