@@ -53,5 +53,6 @@ run strong_1x1 1 1
 run strong_1x2 1 2
 run strong_2x1_z 2 1
 run strong_2x1_y 2 1 "${split_y[@]}"
+run strong_2x1_y_no_overlap 2 1 "${split_y[@]}" --set numerics.overlap_halo=false
 run weak_half_1x1 1 1 "${half[@]}"
 run weak_whole_2x1_y 2 1 "${split_y[@]}"

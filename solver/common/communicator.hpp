@@ -26,6 +26,13 @@ class Communicator {
   // sent, or nothing received, on that side).
   virtual void sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
                         std::size_t recv_bytes, int source, int tag) = 0;
+  // The same without waiting: the buffers must stay untouched until wait_posted(), which
+  // completes every exchange posted since the last call.
+  virtual void post_sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
+                             std::size_t recv_bytes, int source, int tag) = 0;
+  virtual void wait_posted() = 0;
+  // Lets the posted exchanges move on without waiting (MPI_Testall).
+  virtual void progress_posted() = 0;
   // Every rank hands one message per rank (to[r] for rank r, possibly empty) and gets back
   // what each rank sent it, indexed by the sender.
   virtual std::vector<Bytes> exchange(const std::vector<Bytes>& to) = 0;
@@ -52,6 +59,12 @@ class SerialCommunicator final : public Communicator {
   int size() const override { return 1; }
   void sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
                 std::size_t recv_bytes, int source, int tag) override;
+  void post_sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
+                     std::size_t recv_bytes, int source, int tag) override {
+    sendrecv(send, send_bytes, dest, recv, recv_bytes, source, tag);
+  }
+  void wait_posted() override {}
+  void progress_posted() override {}
   std::vector<Bytes> exchange(const std::vector<Bytes>& to) override { return to; }
   std::vector<Bytes> gather(const Bytes& mine, int) override { return {mine}; }
   void sum(double*, int) override {}

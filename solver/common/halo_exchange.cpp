@@ -62,4 +62,42 @@ void HaloExchange::exchange(const SoaField& field, int layers) {
   }
 }
 
+bool HaloExchange::overlappable() const {
+  return layout_.split(0) + layout_.split(1) + layout_.split(2) == 1;
+}
+
+void HaloExchange::start(const SoaField& field, int layers) {
+  bytes_sent_ = 0;
+  int a = 0;
+  while (!layout_.split(a)) ++a;
+  posted_axis_ = a;
+  posted_layers_ = layers;
+  const std::size_t bytes = slab_bytes(field, a, layers);
+  const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
+  for (int side = 0; side < 2; ++side) {
+    const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
+    const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
+    posted_send_[side].resize(bytes);
+    posted_recv_[side].resize(bytes);
+    if (dest >= 0)
+      copy_slab(field, a, side == 0 ? lo_halo : end - layers, layers, posted_send_[side].data(),
+                true);
+    comm_.post_sendrecv(posted_send_[side].data(), dest >= 0 ? bytes : 0, dest,
+                        posted_recv_[side].data(), source >= 0 ? bytes : 0, source, 2 * a + side);
+    if (dest >= 0) bytes_sent_ += bytes;
+  }
+}
+
+void HaloExchange::finish(const SoaField& field) {
+  comm_.wait_posted();
+  const int a = posted_axis_, layers = posted_layers_;
+  const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
+  for (int side = 0; side < 2; ++side) {
+    const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
+    if (source >= 0)
+      copy_slab(field, a, side == 0 ? end : lo_halo - layers, layers, posted_recv_[side].data(),
+                false);
+  }
+}
+
 }  // namespace rwmi

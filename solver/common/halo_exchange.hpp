@@ -26,6 +26,14 @@ class HaloExchange {
   HaloExchange(Communicator& comm, const BlockLayout& layout) : comm_(comm), layout_(layout) {}
   // Fills the halo layers (up to `layers` <= kHaloLayers deep) of `field` from the neighbours.
   void exchange(const SoaField& field, int layers = kHaloLayers);
+  // The same in two halves, so that work that does not read the halo runs in between: start
+  // packs what this rank sends (its interior layers as they are now) and posts the messages;
+  // finish waits for them and fills the halo. Only for a block split along exactly one axis
+  // (overlappable()): with several, a later axis's slabs carry the earlier one's halo.
+  bool overlappable() const;
+  void start(const SoaField& field, int layers = kHaloLayers);
+  void finish(const SoaField& field);
+  void progress() { comm_.progress_posted(); }
   // Bytes sent by this rank in the last exchange (the bandwidth model).
   std::size_t bytes_sent() const { return bytes_sent_; }
 
@@ -39,6 +47,8 @@ class HaloExchange {
   Communicator& comm_;
   BlockLayout layout_;
   std::vector<std::uint8_t> send_, recv_;
+  std::vector<std::uint8_t> posted_send_[2], posted_recv_[2];  // per side: lo, hi
+  int posted_axis_ = -1, posted_layers_ = 0;
   std::size_t bytes_sent_ = 0;
 };
 

@@ -61,6 +61,37 @@ class MpiCommunicator final : public Communicator {
           "MPI_Sendrecv");
   }
 
+  void post_sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
+                     std::size_t recv_bytes, int source, int tag) override {
+    if (source >= 0) {
+      posted_.emplace_back();
+      check(MPI_Irecv(recv, count_of(recv_bytes), MPI_BYTE, source, tag, MPI_COMM_WORLD,
+                      &posted_.back()),
+            "MPI_Irecv");
+    }
+    if (dest >= 0) {
+      posted_.emplace_back();
+      // MPI_Isend takes a non-const buffer in MPI 2 signatures; it only reads it.
+      check(MPI_Isend(const_cast<void*>(send), count_of(send_bytes), MPI_BYTE, dest, tag,
+                      MPI_COMM_WORLD, &posted_.back()),
+            "MPI_Isend");
+    }
+  }
+
+  void wait_posted() override {
+    if (posted_.empty()) return;
+    check(MPI_Waitall(static_cast<int>(posted_.size()), posted_.data(), MPI_STATUSES_IGNORE),
+          "MPI_Waitall");
+    posted_.clear();
+  }
+
+  void progress_posted() override {
+    if (posted_.empty()) return;
+    int done = 0;
+    check(MPI_Testall(static_cast<int>(posted_.size()), posted_.data(), &done, MPI_STATUSES_IGNORE),
+          "MPI_Testall");
+  }
+
   std::vector<Bytes> exchange(const std::vector<Bytes>& to) override {
     std::vector<int> send_counts(size_), recv_counts(size_), send_offsets(size_),
         recv_offsets(size_);
@@ -138,6 +169,7 @@ class MpiCommunicator final : public Communicator {
  private:
   int rank_ = 0, size_ = 1;
   bool owns_ = false;
+  std::vector<MPI_Request> posted_;
 };
 
 }  // namespace

@@ -180,12 +180,12 @@ void LatticeSolver<T>::dispatch(bool mask, bool velocity, Kernel&& kernel) {
 }
 
 template <class T>
-int LatticeSolver<T>::run_aa_even(const VelocityOut& vel) {
+int LatticeSolver<T>::run_aa_even(const VelocityOut& vel, const RowRuns* runs) {
   return run_aa<false>(
       [&](index_t r, T*(&p)[kQ]) {
         for (int q = 0; q < kQ; ++q) p[q] = a_.data() + q * stride_ + r * n_[0];
       },
-      vel);
+      vel, runs);
 }
 
 template <class T>
@@ -206,22 +206,34 @@ int LatticeSolver<T>::run_aa_odd(const VelocityOut& vel) {
 // Runs the AA kernel of one phase over all rows, solid nodes fixed up around it.
 template <class T>
 template <bool kOdd, class RowPointers>
-int LatticeSolver<T>::run_aa(RowPointers&& row_pointers, const VelocityOut& vel) {
+int LatticeSolver<T>::run_aa(RowPointers&& row_pointers, const VelocityOut& vel,
+                             const RowRuns* runs) {
   detail::GuardTally tally;
   const index_t rows = static_cast<index_t>(n_[1]) * n_[2];
   const int nx = n_[0];
   const CollisionParams<T> params = params_;
-  fix_solids<kOdd, true>(row_pointers, vel);
+  // Row runs are used without solid nodes only (overlaps_exchange).
+  if (!runs) fix_solids<kOdd, true>(row_pointers, vel);
   dispatch(false, vel[0] != nullptr, [&](auto op, auto sm, auto mk, auto vl) {
     constexpr Collision kOp = decltype(op)::value;
     constexpr bool kSmag = decltype(sm)::value, kVelocity = decltype(vl)::value;
-    if constexpr (!decltype(mk)::value)  // never masked (fix_solids); saves compiling it
-      detail::chunks(rows, nodes_ < detail::kSerialNodes, [&](index_t r0, index_t r1) {
-        detail::collide_aa_rows<kOdd, T, kOp, kSmag, kVelocity>(r0, r1, nx, params, row_pointers,
-                                                                vel, tally);
+    if constexpr (!decltype(mk)::value) {  // never masked (fix_solids); saves compiling it
+      if (!runs) {
+        detail::chunks(rows, nodes_ < detail::kSerialNodes, [&](index_t r0, index_t r1) {
+          detail::collide_aa_rows<kOdd, T, kOp, kSmag, kVelocity>(r0, r1, nx, params, row_pointers,
+                                                                  vel, tally);
+        });
+        return;
+      }
+      const auto count = static_cast<index_t>(runs->size());
+      detail::chunks(count, nodes_ < detail::kSerialNodes, [&](index_t i0, index_t i1) {
+        for (index_t i = i0; i < i1; ++i)
+          detail::collide_aa_rows<kOdd, T, kOp, kSmag, kVelocity>(
+              (*runs)[i].first, (*runs)[i].second, nx, params, row_pointers, vel, tally);
       });
+    }
   });
-  fix_solids<kOdd, false>(row_pointers, vel);
+  if (!runs) fix_solids<kOdd, false>(row_pointers, vel);
   bad_cell_ = tally.cell;
   return tally.result();
 }

@@ -26,6 +26,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "solver/lbm/collision.hpp"
@@ -74,6 +75,8 @@ class LatticeSolver final : public LbmSolver {
   enum class View { kAaEven, kAaOdd, kReference };
   // Momentum per link group summed over one chunk of links, keyed by its first link.
   using GroupSums = std::pair<index_t, std::vector<Vec3>>;
+  // Runs of rows [r0, r1) (rows j + N_y k) a kernel is limited to.
+  using RowRuns = std::vector<std::pair<index_t, index_t>>;
   // The velocity output of a kernel (null pointers when the step does not write it).
   using VelocityOut = std::array<float*, 3>;
 
@@ -130,12 +133,16 @@ class LatticeSolver final : public LbmSolver {
   template <class Kernel>
   void dispatch(bool mask, bool velocity, Kernel&& kernel);
   template <bool kOdd, class RowPointers>
-  int run_aa(RowPointers&& row_pointers, const VelocityOut& vel);
+  int run_aa(RowPointers&& row_pointers, const VelocityOut& vel, const RowRuns* runs = nullptr);
   // AA: save solid nodes' inputs and put the rest state there (kPark), or write the saved
   // values back uncollided to the nodes' output slots (and zero their velocity).
   template <bool kOdd, bool kPark, class RowPointers>
   void fix_solids(RowPointers&& row_pointers, const VelocityOut& vel);
-  int run_aa_even(const VelocityOut& vel);
+  // `runs`: only these rows (the overlapped exchange; null: every row).
+  int run_aa_even(const VelocityOut& vel, const RowRuns* runs = nullptr);
+  int run_aa_even_overlapped(const VelocityOut& vel, const SoaField& populations);
+  bool overlaps_exchange() const;
+  void split_rows_for_overlap();
   int run_aa_odd(const VelocityOut& vel);
   int run_reference(const VelocityOut& vel);
   void pull_stream();
@@ -180,6 +187,8 @@ class LatticeSolver final : public LbmSolver {
   std::array<index_t, 7 * kQ> plain_counts_{};  // links per key
   std::array<Vec3, 7> plain_momentum_{};        // per face (0..5) and the solid surface (6)
   index_t bad_cell_ = -1;
+  RowRuns overlap_runs_[2];                // interior rows, halo rows (an overlapped halo exchange)
+  std::vector<RowRuns> interior_batches_;  // the interior rows in batches
 };
 
 }  // namespace rwmi::lbm

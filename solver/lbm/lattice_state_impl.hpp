@@ -203,11 +203,16 @@ void LatticeSolver<T>::step() {
   // reference scheme) the populations are in natural order, f_i(x) in a[i][x]; the two halo
   // layers get the neighbours' nodes then, and the pair updates every interior node exactly
   // (the halo's own values go stale from the outside in: one layer per step).
-  if (exchange_ && (steps_ & 1) == 0)
-    exchange_(SoaField{a_.data(), stride_, kQ, static_cast<int>(sizeof(T))});
+  const SoaField populations{a_.data(), stride_, kQ, static_cast<int>(sizeof(T))};
+  const bool exchanged = exchange_.exchange && (steps_ & 1) == 0;
+  const bool overlapped = exchanged && overlaps_exchange();
+  if (exchanged && !overlapped) exchange_.exchange(populations);
   const VelocityOut vel = velocity_wanted() ? velocity_output() : VelocityOut{};
   int bad;
-  if (config_.streaming == Streaming::kReference) {
+  if (overlapped) {
+    bad = run_aa_even_overlapped(vel, populations);
+    apply_links(View::kAaEven);
+  } else if (config_.streaming == Streaming::kReference) {
     bad = run_reference(vel);
     apply_links(View::kReference);
   } else if ((steps_ & 1) == 0) {
@@ -221,6 +226,63 @@ void LatticeSolver<T>::step() {
   ++steps_;
   state_changed();
   if (bad) raise_guard(bad_cell_);
+}
+
+// The even step with the halo exchange in flight: the interior rows, then (the halo filled)
+// the halo rows; the guard's first failing cell is the earlier pass's.
+template <class T>
+int LatticeSolver<T>::run_aa_even_overlapped(const VelocityOut& vel, const SoaField& populations) {
+  if (interior_batches_.empty() && overlap_runs_[1].empty()) split_rows_for_overlap();
+  exchange_.start(populations);
+  // The interior in batches, the messages driven on between them (MPI moves a large message
+  // only inside its calls, unless it has a progress thread).
+  int bad = 0;
+  index_t cell = -1;
+  for (const RowRuns& batch : interior_batches_) {
+    const int b = run_aa_even(vel, &batch);
+    if (b && !bad) cell = bad_cell_;
+    bad += b;
+    if (exchange_.progress) exchange_.progress();
+  }
+  exchange_.finish(populations);
+  const int bad_halo = run_aa_even(vel, &overlap_runs_[1]);
+  if (bad) bad_cell_ = cell;
+  return bad + bad_halo;
+}
+
+template <class T>
+bool LatticeSolver<T>::overlaps_exchange() const {
+  return exchange_.start && exchange_.finish && config_.streaming == Streaming::kFast &&
+         !has_solid_ && exchange_.halo_lo[0] == 0 && exchange_.halo_hi[0] == 0;
+}
+
+// Rows (j + N_y k) of interior nodes and of halo nodes, as runs of at most kRun rows (so that
+// a thread's share of a large run stays balanced).
+template <class T>
+void LatticeSolver<T>::split_rows_for_overlap() {
+  constexpr index_t kRun = 8;
+  const int ny = n_[1], nz = n_[2];
+  const auto& lo = exchange_.halo_lo;
+  const auto& hi = exchange_.halo_hi;
+  auto halo_row = [&](int j, int k) {
+    return j < lo[1] || j >= ny - hi[1] || k < lo[2] || k >= nz - hi[2];
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      auto& runs = overlap_runs_[halo_row(j, k) ? 1 : 0];
+      const index_t r = j + static_cast<index_t>(ny) * k;
+      if (!runs.empty() && runs.back().second == r && runs.back().second - runs.back().first < kRun)
+        ++runs.back().second;
+      else
+        runs.push_back({r, r + 1});
+    }
+  constexpr std::size_t kBatches = 16;
+  const RowRuns& interior = overlap_runs_[0];
+  const std::size_t per = (interior.size() + kBatches - 1) / kBatches;
+  for (std::size_t i = 0; i < interior.size(); i += per)
+    interior_batches_.emplace_back(
+        interior.begin() + static_cast<std::ptrdiff_t>(i),
+        interior.begin() + static_cast<std::ptrdiff_t>(std::min(i + per, interior.size())));
 }
 
 // Names the failing cell (found inside the kernel) and what is wrong there now.

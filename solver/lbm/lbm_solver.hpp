@@ -129,7 +129,16 @@ class LbmSolver {
   // Distributed runs: `exchange` fills the halo layers of the population arrays (kQ components
   // of the block's nodes, natural order) from the neighbouring blocks; the solver calls it
   // before every even step. Faces of kind kBlock are the block's sides (lbm_config.hpp).
-  using PopulationExchange = std::function<void(const SoaField&)>;
+  // With `start` and `finish` too, and a halo of whole rows (x not split: halo_lo/hi[0] = 0),
+  // the AA solver overlaps it with the even kernel: start (which packs what it sends) before
+  // the kernel, the interior rows, finish (the halo filled), the halo rows -- the even step
+  // reads only a node's own slots, so the interior does not wait for the halo. `progress`
+  // (optional) drives the messages on between batches of interior rows.
+  struct PopulationExchange {
+    std::function<void(const SoaField&)> exchange, start, finish;
+    std::function<void()> progress;           // called between batches of the interior rows
+    std::array<int, 3> halo_lo{}, halo_hi{};  // halo layers per side of the block
+  };
   void set_population_exchange(PopulationExchange exchange) { exchange_ = std::move(exchange); }
 
   // tau, lattice viscosity, largest expected lattice velocity, Mach, grid Reynolds number.

@@ -197,6 +197,9 @@ struct NumericsConfig {
   // Distributed runs (mpirun -np N): blocks per axis of the lattice, their product N; all 0 =
   // chosen from N and the lattice shape (solver/common/block_decomposition.hpp).
   std::array<int, 3> blocks = {0, 0, 0};
+  // Distributed runs split along y or z alone: the halo exchange overlapped with the even
+  // kernel's interior rows (false: exchanged before it; the results are the same bits).
+  bool overlap_halo = true;
 };
 
 struct Scene {

@@ -21,7 +21,7 @@ inline const std::vector<std::string> kNumericsKeys = {"dt",           "end_time
                                                        "dem_dt",       "dem_safety",
                                                        "bounce_back",  "dem_max_failed_solves",
                                                        "solute_every", "hydro_force_average",
-                                                       "blocks"};
+                                                       "blocks",       "overlap_halo"};
 
 // "x" -> 0, "y" -> 1, "z" -> 2 (the name has been validated against kAxes).
 inline int axis_index(const std::string& name) {

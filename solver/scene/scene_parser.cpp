@@ -140,6 +140,7 @@ NumericsConfig read_numerics(const json& value) {
   n.end_time = static_cast<double>(n.steps) * n.dt;
   n.threads = static_cast<int>(o.integer_or("threads", 0, 0, 1024));
   n.solute_every = o.integer_or("solute_every", 1, 1, 1000000);
+  n.overlap_halo = o.boolean_or("overlap_halo", true);
   if (o.has("blocks")) {
     const json& b = value.at("blocks");
     if (!b.is_array() || b.size() != 3 || !b[0].is_number_integer() || !b[1].is_number_integer() ||

@@ -46,13 +46,7 @@ Simulation::Simulation(const Scene& scene, const Distribution* distribution)
   if (scene.fluid.model == FlowModel::kLbm && distribution_) {
     fluid_ = lbm::LbmSolver::create(block_lattice(scene.fluid.lbm, *distribution_));
     halo_ = std::make_unique<HaloExchange>(*distribution_->comm, distribution_->layout);
-    fluid_->set_population_exchange([this](const SoaField& f) {
-      const Stopwatch clock;
-      halo_->exchange(f);
-      distribution_stats_.halo_exchange_s += clock.seconds();
-      distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
-      ++distribution_stats_.halo_exchanges;
-    });
+    set_up_halo_exchange();
     if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
   } else if (scene.fluid.model == FlowModel::kLbm) {
     fluid_ = lbm::LbmSolver::create(scene.fluid.lbm);
@@ -70,6 +64,35 @@ Simulation::Simulation(const Scene& scene, const Distribution* distribution)
   setup_solute_bodies();
   setup_fluid_bodies();
   add_stages();
+}
+
+// The lattice's halos (distributed runs): exchanged before every AA pair, overlapped with the
+// even kernel's interior rows when the block is split along y or z alone. The time counted is
+// what the fluid stage waits for: packing and posting, and the wait after the interior rows.
+void Simulation::set_up_halo_exchange() {
+  lbm::LbmSolver::PopulationExchange e;
+  auto timed = [this](auto&& part) {
+    const Stopwatch clock;
+    part();
+    distribution_stats_.halo_exchange_s += clock.seconds();
+  };
+  e.exchange = [this, timed](const SoaField& f) {
+    timed([&] { halo_->exchange(f); });
+    distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
+    ++distribution_stats_.halo_exchanges;
+  };
+  if (halo_->overlappable() && scene_.numerics.overlap_halo) {
+    e.start = [this, timed](const SoaField& f) { timed([&] { halo_->start(f); }); };
+    e.progress = [this] { halo_->progress(); };
+    e.finish = [this, timed](const SoaField& f) {
+      timed([&] { halo_->finish(f); });
+      distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
+      ++distribution_stats_.halo_exchanges;
+    };
+  }
+  e.halo_lo = distribution_->layout.halo_lo;
+  e.halo_hi = distribution_->layout.halo_hi;
+  fluid_->set_population_exchange(std::move(e));
 }
 
 // Solute and bodies: the solute-body interaction (paper §2.4.2). The walk keeps x_p for it;

@@ -109,6 +109,7 @@ class Simulation {
   void inject_sources();
   void setup_solute_bodies();
   void setup_fluid_bodies();
+  void set_up_halo_exchange();
   void keep_walk_velocity();
   void point_walk_sampler_at_kept_velocity();
   void save_walk_interval(StateWriter& out) const;

@@ -9,6 +9,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPImageDataReader.h>
 #include <vtkXMLPPolyDataReader.h>
@@ -37,13 +38,18 @@ std::vector<std::string> pvd_files(const std::string& pvd) {
   return files;
 }
 
+// The data set in `path`, read by a reader of type Reader (kept alive with it).
+template <class Reader>
+vtkSmartPointer<Reader> read(const std::string& path) {
+  auto reader = vtkSmartPointer<Reader>::New();
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader;
+}
+
 int compare_images(const std::string& a_path, const std::string& b_path) {
-  vtkNew<vtkXMLImageDataReader> a;
-  a->SetFileName(a_path.c_str());
-  a->Update();
-  vtkNew<vtkXMLPImageDataReader> b;
-  b->SetFileName(b_path.c_str());
-  b->Update();
+  const auto a = read<vtkXMLImageDataReader>(a_path);
+  const auto b = read<vtkXMLPImageDataReader>(b_path);
   vtkImageData* ia = a->GetOutput();
   vtkImageData* ib = b->GetOutput();
   int ea[6], eb[6];
@@ -80,12 +86,8 @@ int compare_images(const std::string& a_path, const std::string& b_path) {
 }
 
 int compare_clouds(const std::string& a_path, const std::string& b_path) {
-  vtkNew<vtkXMLPolyDataReader> a;
-  a->SetFileName(a_path.c_str());
-  a->Update();
-  vtkNew<vtkXMLPPolyDataReader> b;
-  b->SetFileName(b_path.c_str());
-  b->Update();
+  const auto a = read<vtkXMLPolyDataReader>(a_path);
+  const auto b = read<vtkXMLPPolyDataReader>(b_path);
   vtkPolyData* pa = a->GetOutput();
   vtkPolyData* pb = b->GetOutput();
   vtkDataArray* ida = pa->GetPointData()->GetArray("particle_id");
