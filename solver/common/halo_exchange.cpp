@@ -62,6 +62,52 @@ void HaloExchange::exchange(const SoaField& field, int layers) {
   }
 }
 
+void HaloExchange::accumulate(double* field) {
+  const SoaField f{field, 0, 1, static_cast<int>(sizeof(double))};
+  for (int a = 2; a >= 0; --a) {
+    if (!layout_.split(a)) continue;
+    const std::size_t bytes = slab_bytes(f, a, 1);
+    const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
+    for (int side = 0; side < 2; ++side) {
+      // Side 0: the lower halo's inner layer goes down, onto the neighbour's last interior
+      // layer; side 1: the upper one goes up, onto its first.
+      const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
+      const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
+      const int halo = side == 0 ? lo_halo - 1 : end;
+      const int onto = side == 0 ? end - 1 : lo_halo;
+      send_.assign(bytes, 0);
+      recv_.assign(bytes, 0);
+      if (dest >= 0) copy_slab(f, a, halo, 1, send_.data(), true);
+      comm_.sendrecv(send_.data(), dest >= 0 ? bytes : 0, dest, recv_.data(),
+                     source >= 0 ? bytes : 0, source, 10 + 2 * a + side);
+      if (dest >= 0) {  // zero the halo that was sent
+        std::vector<std::uint8_t> zeros(bytes, 0);
+        copy_slab(f, a, halo, 1, zeros.data(), false);
+      }
+      if (source >= 0) add_slab(field, a, onto, recv_.data());
+    }
+  }
+}
+
+// The slab of one layer at `layer` along `axis`, plus the values in `buffer` (as packed).
+void HaloExchange::add_slab(double* field, int axis, int layer, const std::uint8_t* buffer) const {
+  const std::array<int, 3> e = layout_.extended();
+  std::array<int, 3> from = {0, 0, 0}, to = e;
+  from[axis] = layer;
+  to[axis] = layer + 1;
+  std::size_t offset = 0;
+  for (int k = from[2]; k < to[2]; ++k)
+    for (int j = from[1]; j < to[1]; ++j)
+      for (int i = from[0]; i < to[0]; ++i) {
+        double v;
+        std::memcpy(&v, buffer + offset, sizeof v);
+        field[static_cast<std::size_t>(i) +
+              static_cast<std::size_t>(e[0]) *
+                  (static_cast<std::size_t>(j) + static_cast<std::size_t>(e[1]) * k)] += v;
+        offset += sizeof v;
+      }
+}
+
 bool HaloExchange::overlappable() const {
   return layout_.split(0) + layout_.split(1) + layout_.split(2) == 1;
 }

@@ -34,6 +34,12 @@ class HaloExchange {
   void start(const SoaField& field, int layers = kHaloLayers);
   void finish(const SoaField& field);
   void progress() { comm_.progress_posted(); }
+  // The reverse: what was deposited in the inner halo layer (a cloud-in-cell binning reaches
+  // one node beyond the block) is added to the neighbour's node there, and the halo zeroed.
+  // The axes go in reverse order (z, y, x) over the whole extended block, so a deposit in a
+  // corner reaches its owner through the later axes; each halo is zeroed once sent, so nothing
+  // is counted twice. `field` is one double per node of the extended block.
+  void accumulate(double* field);
   // Bytes sent by this rank in the last exchange (the bandwidth model).
   std::size_t bytes_sent() const { return bytes_sent_; }
 
@@ -43,6 +49,7 @@ class HaloExchange {
   void copy_slab(const SoaField& f, int axis, int lo, int layers, std::uint8_t* buffer,
                  bool pack) const;
   std::size_t slab_bytes(const SoaField& f, int axis, int layers) const;
+  void add_slab(double* field, int axis, int layer, const std::uint8_t* buffer) const;
 
   Communicator& comm_;
   BlockLayout layout_;

@@ -6,6 +6,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
+#include "solver/io/vtk_writers.hpp"
 #include "solver/rwm/solute_domain.hpp"
 
 namespace rwmi::scene {
@@ -21,12 +22,6 @@ void refuse_unsupported(const Scene& scene, int ranks) {
   if (scene.output.boundary_height.enabled)
     throw InputError("output.boundary_height", "(present)", why);
   if (scene.output.dispersion.enabled) throw InputError("output.dispersion", "(present)", why);
-  if (scene.solute.enabled && scene.solute.binning != Binning::kNearestNode)
-    throw InputError("solute.binning", binning_name(scene.solute.binning),
-                     "\"nearest\" in a run on " + std::to_string(ranks) + " ranks");
-  if (scene.output.solute_cloud_subsample > 0)
-    throw InputError("output.solute_cloud.subsample",
-                     std::to_string(scene.output.solute_cloud_subsample), why);
 }
 
 std::array<int, 3> cell_of(const Vec3& p, const NodeGrid& g) {
@@ -233,6 +228,46 @@ Migration migrate_solutes(SoluteParticles& particles, SoluteLedger& ledger, cons
   ledger.injected = static_cast<std::uint64_t>(static_cast<std::int64_t>(ledger.injected) + gained);
   ledger.present = static_cast<std::uint64_t>(static_cast<std::int64_t>(ledger.present) + gained);
   return {leaving, far > 0};
+}
+
+std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& particles,
+                                                      std::int64_t k, Communicator& comm) {
+  const auto count = static_cast<std::int64_t>(particles.size());
+  const std::vector<io::index_t> mine = io::select_subsample(particles.id.data(), count, k);
+  Bytes hashes(mine.size() * sizeof(std::uint64_t));
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const std::uint64_t h = io::subsample_hash(particles.id[mine[i]]);
+    std::memcpy(hashes.data() + i * sizeof h, &h, sizeof h);
+  }
+  // Rank 0: the k-th smallest of all (every hash when there are fewer than k in all).
+  const std::vector<Bytes> all = comm.gather(hashes, 0);
+  std::vector<Bytes> reply(comm.size());
+  if (comm.rank() == 0) {
+    std::vector<std::uint64_t> pooled;
+    for (const Bytes& b : all)
+      for (std::size_t i = 0; i < b.size() / sizeof(std::uint64_t); ++i) {
+        std::uint64_t h;
+        std::memcpy(&h, b.data() + i * sizeof h, sizeof h);
+        pooled.push_back(h);
+      }
+    std::uint64_t threshold = ~std::uint64_t{0};
+    if (static_cast<std::int64_t>(pooled.size()) > k && k > 0) {
+      std::nth_element(pooled.begin(), pooled.begin() + (k - 1), pooled.end());
+      threshold = pooled[static_cast<std::size_t>(k - 1)];
+    }
+    if (k <= 0) threshold = 0;
+    for (Bytes& r : reply) {
+      r.resize(sizeof threshold);
+      std::memcpy(r.data(), &threshold, sizeof threshold);
+    }
+  }
+  const std::vector<Bytes> got = comm.exchange(reply);
+  std::uint64_t threshold = 0;
+  std::memcpy(&threshold, got[0].data(), sizeof threshold);
+  std::vector<std::int64_t> chosen;
+  for (const io::index_t i : mine)  // the global k smallest are among each rank's own k smallest
+    if (k > 0 && io::subsample_hash(particles.id[i]) <= threshold) chosen.push_back(i);
+  return chosen;
 }
 
 SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm) {

@@ -10,9 +10,10 @@
 //   - the solute particles in its block's cells. Each is moved as on one rank (its random
 //     numbers are keyed by its id and the step; the trilinear stencil is the whole grid's,
 //     shifted into the block), then handed to the rank of its new cell with its id.
+// A cloud-in-cell binning's deposits beyond a block are summed onto their owners
+// (HaloExchange::accumulate); a subsampled solute cloud is chosen among all ranks' particles.
 // What is not distributed yet is refused with an InputError naming the key: bodies (the DEM and
-// both couplings), in-situ snapshots and the other observers, checkpoints, cloud-in-cell binning
-// and a subsampled solute cloud.
+// both couplings), in-situ snapshots and the section 3.2 / 4 observers.
 #include <array>
 #include <memory>
 
@@ -69,6 +70,13 @@ struct Migration {
   bool all_to_all = false;  // the fallback was taken
 };
 Migration migrate_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d);
+
+// output.particles.subsample on several ranks: the indices of this rank's particles among the
+// k whose ids have the smallest subsample_hash over all ranks -- the same particles as on one
+// rank (solver/io/vtk_writers.hpp). Each rank sends rank 0 its own k smallest hashes, rank 0
+// sends back the k-th smallest of all.
+std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& particles,
+                                                      std::int64_t k, Communicator& comm);
 
 // The ledger of the whole run: every count summed over the ranks (in rank order).
 SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm);

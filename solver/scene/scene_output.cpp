@@ -197,16 +197,23 @@ void SceneOutput::write_particles(const std::string& name, const SoluteParticles
                                   double time_s) {
   const io::ParticleCloudView view{static_cast<io::index_t>(particles.size()), particles.x.data(),
                                    particles.y.data(), particles.z.data(), particles.id.data()};
+  if (distribution_) {  // a subsample is chosen among all ranks' particles
+    const auto chosen =
+        subsample_ > 0 ? select_subsample_over_ranks(particles, subsample_, *distribution_->comm)
+                       : std::vector<io::index_t>{};
+    write_particle_pieces(name, view, subsample_ > 0 ? &chosen : nullptr, time_s);
+    return;
+  }
   const bool subsampled = subsample_ > 0 && subsample_ < view.count;
   const auto chosen = subsampled ? io::select_subsample(particles.id.data(), view.count, subsample_)
                                  : std::vector<io::index_t>{};
-  const std::vector<io::index_t>* indices = subsampled ? &chosen : nullptr;
-  if (!distribution_) {
-    io::write_particle_cloud_vtp(dir_ / name, view, indices, time_s);
-    particles_pvd_.add(time_s, name);
-    files_written_ += 2;
-    return;
-  }
+  io::write_particle_cloud_vtp(dir_ / name, view, subsampled ? &chosen : nullptr, time_s);
+  particles_pvd_.add(time_s, name);
+  files_written_ += 2;
+}
+
+void SceneOutput::write_particle_pieces(const std::string& name, const io::ParticleCloudView& view,
+                                        const std::vector<io::index_t>* indices, double time_s) {
   const int rank = distribution_->layout.rank, ranks = distribution_->comm->size();
   io::write_particle_cloud_vtp(dir_ / piece_name(name, rank), view, indices, time_s);
   distribution_->comm->barrier();

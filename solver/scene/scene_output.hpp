@@ -55,6 +55,10 @@ class SceneOutput {
   void write_fields(const std::string& name, const std::vector<io::NodeField>& fields,
                     double time_s);
   void write_particles(const std::string& name, const SoluteParticles& particles, double time_s);
+  // A distributed run: this rank's piece (`indices` of its particles; null: all), and rank 0
+  // the .pvtp listing every rank's.
+  void write_particle_pieces(const std::string& name, const io::ParticleCloudView& view,
+                             const std::vector<io::index_t>* indices, double time_s);
   // A field of the block (with halos) as a compact copy of this rank's piece: its interior nodes
   // and the layer it shares with the next block up (filled from there).
   std::vector<double> piece(const std::vector<double>& block) const;

@@ -43,9 +43,10 @@ Simulation::Simulation(const Scene& scene, const Distribution* distribution)
   walk_.diffusion = scene.solute.diffusion;
   walk_.dt = scene.numerics.solute_dt();
   walk_.seed = scene.solute.seed;
+  if (distribution_)
+    halo_ = std::make_unique<HaloExchange>(*distribution_->comm, distribution_->layout);
   if (scene.fluid.model == FlowModel::kLbm && distribution_) {
     fluid_ = lbm::LbmSolver::create(block_lattice(scene.fluid.lbm, *distribution_));
-    halo_ = std::make_unique<HaloExchange>(*distribution_->comm, distribution_->layout);
     set_up_halo_exchange();
     if (scene.solute.enabled) sampler_ = coupling::lbm_velocity_sampler(*fluid_, grid_);
   } else if (scene.fluid.model == FlowModel::kLbm) {
@@ -347,6 +348,9 @@ const std::vector<double>& Simulation::concentration() {
   if (binned_step_ == step_ || !scene_.solute.enabled) return concentration_;  // empty: no solute
   rwmi::bin_concentration(solutes_, scene_.solute.mass_per_particle, grid_, scene_.solute.binning,
                           concentration_);
+  // A distributed run's cloud-in-cell deposits one node beyond the block: onto the owners.
+  if (distribution_ && scene_.solute.binning == Binning::kCloudInCell)
+    halo_->accumulate(concentration_.data());
   // solute.concentration_volume = "fluid": divide by the fluid volume (1 - eps_n) dx^3 of each
   // node's cell (without bodies eps = 0, the same as "cell").
   if (scene_.solute.concentration_volume == ConcentrationVolume::kFluid && solute_bodies_) {

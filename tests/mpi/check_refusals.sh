@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # What a distributed run cannot do yet is refused before anything is written:
 #   check_refusals.sh RWMI MPIEXEC SCENE WORKDIR
-# on 2 ranks, the default scene (it has bodies) and a numerics.blocks whose product is not the
-# rank count each exit with code 2, naming the key, and leave no output folder.
+# on 2 ranks, the default scene (it has bodies), a numerics.blocks whose product is not the
+# rank count and the section 4 measurement (output.dispersion) each exit with code 2, naming
+# the key, and leave no output folder.
 set -uo pipefail
 rwmi=$1 mpiexec=$2 scene=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -21,5 +22,5 @@ expect_refusal() {  # NAME KEY ARGS...
 }
 expect_refusal bodies particles
 expect_refusal blocks numerics.blocks "$scene" --set 'numerics.blocks=[1,3,1]'
-expect_refusal cic solute.binning "$scene" --set 'solute.binning="cic"'
+expect_refusal dispersion output.dispersion "$scene" --set 'output.dispersion={"every_steps": 10}'
 exit $fail

@@ -2,7 +2,8 @@
 # The command line of a distributed run: `mpirun -np N rwmi run SCENE` against `rwmi run SCENE`.
 #   check_run_outputs.sh RWMI COMPARE MPIEXEC RANKS SCENE WORKDIR
 # Checks: both exit 0; summary.json says "ranks": N; the .pvd collections list .pvti / .pvtp;
-# VTK's parallel readers give the one-rank run's fields and particles (rwmi_compare_outputs).
+# VTK's parallel readers give the one-rank run's fields and particles (rwmi_compare_outputs),
+# also with a subsampled solute cloud.
 set -euo pipefail
 rwmi=$1 compare=$2 mpiexec=$3 ranks=$4 scene=$5 work=$6
 rm -rf "$work" && mkdir -p "$work"
@@ -16,3 +17,9 @@ grep -q 'file="solute_000000.pvtp"' "$work/ranks/solute.pvd" || { echo "solute.p
 pieces=$(ls "$work/ranks"/fields_000000_p*.vti | wc -l)
 [ "$pieces" -eq "$ranks" ] || { echo "$pieces pieces for $ranks ranks"; exit 1; }
 "$compare" "$work/serial" "$work/ranks"
+# A subsampled cloud (output.particles.subsample): the same 5000 particles as on one rank.
+sub=(--set output.particles.subsample=5000)
+"$rwmi" run "$scene" --out "$work/serial_sub" --threads 1 --quiet "${sub[@]}"
+"$mpiexec" --oversubscribe -np "$ranks" "$rwmi" run "$scene" --out "$work/ranks_sub" --threads 1 \
+  --quiet "${sub[@]}"
+"$compare" "$work/serial_sub" "$work/ranks_sub"

@@ -5,6 +5,7 @@
 // summed over the ranks, so every rank passes or fails together.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -31,6 +32,10 @@ struct Mismatches {
   double populations = 0, velocities = 0, solutes = 0, missing = 0, solutes_here = 0;
   double nodes_compared = 0;
   double elsewhere = 0;  // solute held by a rank whose block does not hold its cell
+  // Concentration: nodes that differ (nearest-node binning: bit for bit; cloud in cell: by
+  // more than 1e-12 of the largest value -- the halo's deposits are added on the owner in
+  // another order than one rank adds them), and the nodes compared.
+  double concentration = 0, concentration_nodes = 0;
 };
 
 // Compares this rank's block of `distributed` with the whole `serial` simulation.
@@ -58,6 +63,23 @@ Mismatches compare(Simulation& serial, Simulation& distributed, const Distributi
           ++m.nodes_compared;
         }
   }
+  const std::vector<double>& cs = serial.concentration();
+  const std::vector<double>& cd = distributed.concentration();
+  const bool cic = serial.scene().solute.binning == Binning::kCloudInCell;
+  double largest = 0;
+  for (double c : cs) largest = std::max(largest, std::abs(c));
+  const NodeGrid& gs = serial.grid();
+  for (int k = 0; k < l.count[2]; ++k)
+    for (int j = 0; j < l.count[1]; ++j)
+      for (int i = 0; i < l.count[0]; ++i) {
+        const double a = cs[gs.linear_index(l.first[0] + i, l.first[1] + j, l.first[2] + k)];
+        const double b =
+            cd[(i + l.halo_lo[0]) +
+               static_cast<std::size_t>(e[0]) *
+                   ((j + l.halo_lo[1]) + static_cast<std::size_t>(e[1]) * (k + l.halo_lo[2]))];
+        if (cic ? std::abs(a - b) > 1e-12 * largest : !same_bits(a, b)) ++m.concentration;
+        ++m.concentration_nodes;
+      }
   std::unordered_map<std::uint64_t, std::size_t> where;
   const SoluteParticles& ps = serial.solutes();
   for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id[i]] = i;
@@ -136,9 +158,12 @@ RunResult expect_equal_runs(const std::vector<std::string>& overrides, long long
     distributed.advance();
     if ((s + 1) % every != 0) continue;
     Mismatches m = compare(serial, distributed, d);
-    double v[7] = {m.populations,  m.velocities,     m.solutes,  m.missing,
-                   m.solutes_here, m.nodes_compared, m.elsewhere};
-    world.sum(v, 7);
+    double v[9] = {m.populations, m.velocities,    m.solutes,
+                   m.missing,     m.solutes_here,  m.nodes_compared,
+                   m.elsewhere,   m.concentration, m.concentration_nodes};
+    world.sum(v, 9);
+    EXPECT_EQ(v[7], 0) << "concentration differs, step " << s + 1;
+    EXPECT_EQ(v[8], static_cast<double>(serial.grid().node_count())) << "step " << s + 1;
     EXPECT_EQ(v[6], 0) << "solute outside its rank's block, step " << s + 1;
     EXPECT_EQ(v[0], 0) << "populations differ, step " << s + 1;
     EXPECT_EQ(v[1], 0) << "velocities differ, step " << s + 1;
@@ -185,6 +210,11 @@ TEST(Distributed, SplitAlongZEqualsOneRank) {
 // The two-lattice reference streaming and single precision.
 TEST(Distributed, ReferenceStreamingInFloatEqualsOneRank) {
   expect_equal_runs({"numerics.streaming=\"reference\"", "numerics.precision=\"float\""}, 90, 15);
+}
+
+// Cloud-in-cell binning: the deposits beyond a block are summed onto their owners.
+TEST(Distributed, CloudInCellConcentrationEqualsOneRank) {
+  expect_equal_runs({"solute.binning=\"cic\""}, 60, 20);
 }
 
 // The walk every second step with the interval's mean velocity (numerics.solute_every).
