@@ -49,8 +49,11 @@ std::filesystem::path prepare_run(const scene::Scene& scene, const scene::RunOpt
 scene::RunSummary run_with_vis_observers(const scene::Scene& scene,
                                          const scene::RunOptions& options,
                                          const std::filesystem::path& dir) {
-  // The solver renders nothing itself: snapshots and the movie are observers of the run.
-  const auto observers = vis::make_scene_observers(scene, dir);
+  // The solver renders nothing itself: snapshots and the movie are observers of the run. In a
+  // distributed run they live on rank 0, which gets every rank's part (gathered_step.hpp).
+  const bool renders_here = !options.comm || options.comm->rank() == 0;
+  const auto observers = renders_here ? vis::make_scene_observers(scene, dir)
+                                      : std::vector<std::unique_ptr<scene::Observer>>{};
   std::vector<scene::Observer*> views;
   for (const auto& o : observers) views.push_back(o.get());
   return scene::run_scene(scene, options, views);

@@ -18,7 +18,6 @@ void refuse_unsupported(const Scene& scene, int ranks) {
   const std::string why = "absent or off in a run on " + std::to_string(ranks) +
                           " ranks (distributed runs do not support it yet; run on one rank)";
   if (scene.bodies.enabled) throw InputError("particles", "(present)", why);
-  if (scene.output.render) throw InputError("output.render", "(present)", why);
   if (scene.output.boundary_height.enabled)
     throw InputError("output.boundary_height", "(present)", why);
   if (scene.output.dispersion.enabled) throw InputError("output.dispersion", "(present)", why);

@@ -12,8 +12,9 @@
 //     shifted into the block), then handed to the rank of its new cell with its id.
 // A cloud-in-cell binning's deposits beyond a block are summed onto their owners
 // (HaloExchange::accumulate); a subsampled solute cloud is chosen among all ranks' particles.
-// What is not distributed yet is refused with an InputError naming the key: bodies (the DEM and
-// both couplings), in-situ snapshots and the section 3.2 / 4 observers.
+// Snapshots are rendered on rank 0 from the gathered step (gathered_step.hpp). What is not
+// distributed yet is refused with an InputError naming the key: bodies (the DEM and both
+// couplings) and the section 3.2 / 4 observers.
 #include <array>
 #include <memory>
 

@@ -5,62 +5,70 @@
 namespace rwmi::scene {
 
 StepView::StepView(Simulation& simulation, const std::vector<ShapeMesh>& shape_meshes)
-    : simulation_(simulation), meshes_(shape_meshes) {}
+    : simulation_(&simulation), scene_(&simulation.scene()), meshes_(shape_meshes) {}
+
+StepView::StepView(const Scene& scene, const GatheredStep& gathered,
+                   const std::vector<ShapeMesh>& shape_meshes)
+    : scene_(&scene), gathered_(&gathered), meshes_(shape_meshes) {}
 
 long long StepView::step() const {
-  return simulation_.step();
+  return gathered_ ? gathered_->step : simulation_->step();
 }
 
 double StepView::time() const {
-  return simulation_.time();
+  return gathered_ ? gathered_->time : simulation_->time();
 }
 
 const Scene& StepView::scene() const {
-  return simulation_.scene();
+  return *scene_;
 }
 
 const NodeGrid& StepView::grid() const {
-  return simulation_.grid();
+  return gathered_ ? gathered_->grid : simulation_->grid();
 }
 
 const SoluteParticles& StepView::solutes() const {
-  return simulation_.solutes();
+  return gathered_ ? gathered_->solutes : simulation_->solutes();
 }
 
 const std::vector<double>& StepView::concentration() const {
-  return simulation_.concentration();
+  return gathered_ ? gathered_->concentration : simulation_->concentration();
 }
 
 FluidFields StepView::fluid() const {
-  return simulation_.fluid_fields();
+  if (!gathered_) return simulation_->fluid_fields();
+  if (gathered_->density.empty()) return {};
+  return {&gathered_->density, &gathered_->velocity, nullptr};
 }
 
 std::size_t StepView::body_count() const {
-  return simulation_.dem() ? simulation_.dem()->bodies().size() : 0;
+  if (gathered_) return 0;
+  return simulation_->dem() ? simulation_->dem()->bodies().size() : 0;
 }
 
 int StepView::body_shape(std::size_t body) const {
-  return simulation_.dem()->bodies().shape[body];
+  return simulation_->dem()->bodies().shape[body];
 }
 
 Pose StepView::body_shape_pose(std::size_t body) const {
-  return simulation_.dem()->shape_frame_pose(body);
+  return simulation_->dem()->shape_frame_pose(body);
 }
 
 Vec3 StepView::body_velocity(std::size_t body) const {
-  return simulation_.dem()->bodies().velocity[body];
+  return simulation_->dem()->bodies().velocity[body];
 }
 
 double StepView::body_volume(std::size_t body) const {
-  return simulation_.dem()->bodies().volume[body];
+  return simulation_->dem()->bodies().volume[body];
 }
 
 double StepView::fluid_mass_change() const {
-  if (!simulation_.fluid_bodies()) return 0.0;
-  const FluidBodyTotals t = simulation_.fluid_body_totals();
-  const double dx = simulation_.scene().domain.dx;
+  if (gathered_ || !simulation_->fluid_bodies()) return 0.0;
+  const FluidBodyTotals t = simulation_->fluid_body_totals();
+  const double dx = simulation_->scene().domain.dx;
   // The lattice mass is in units of the reference density times a node's volume.
-  return (t.fluid_mass_end - t.fluid_mass_start) * simulation_.scene().fluid.density * dx * dx * dx;
+  return (t.fluid_mass_end - t.fluid_mass_start) * simulation_->scene().fluid.density * dx * dx *
+         dx;
 }
 
 }  // namespace rwmi::scene

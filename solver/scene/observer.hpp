@@ -19,11 +19,27 @@ namespace rwmi::scene {
 class Simulation;
 struct RunSummary;
 
+// A distributed run's step for the observers (which run on rank 0 only): every rank's block
+// and solute gathered onto the whole grid (gathered_step.hpp). No bodies: they are not
+// distributed yet.
+struct GatheredStep {
+  long long step = 0;
+  double time = 0.0;
+  NodeGrid grid;            // the whole grid
+  SoluteParticles solutes;  // every rank's, rank by rank
+  std::vector<double> concentration;
+  std::vector<double> density;                  // lbm: SI, whole grid
+  std::array<std::vector<double>, 3> velocity;  // lbm: SI, whole grid
+};
+
 // The state of a run at one step, as views into the solver's own storage. Valid during the
 // observer call it is passed to.
 class StepView {
  public:
   StepView(Simulation& simulation, const std::vector<ShapeMesh>& shape_meshes);
+  // The view of a distributed run's step gathered on rank 0.
+  StepView(const Scene& scene, const GatheredStep& gathered,
+           const std::vector<ShapeMesh>& shape_meshes);
 
   long long step() const;
   double time() const;  // [s]
@@ -48,7 +64,9 @@ class StepView {
   const std::vector<ShapeMesh>& shape_meshes() const { return meshes_; }
 
  private:
-  Simulation& simulation_;
+  Simulation* simulation_ = nullptr;
+  const Scene* scene_ = nullptr;
+  const GatheredStep* gathered_ = nullptr;  // instead of simulation_
   const std::vector<ShapeMesh>& meshes_;
 };
 

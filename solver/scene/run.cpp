@@ -14,6 +14,7 @@
 #include "solver/scene/body_series.hpp"
 #include "solver/scene/boundary_observer.hpp"
 #include "solver/scene/dispersion_observer.hpp"
+#include "solver/scene/gathered_step.hpp"
 #include "solver/scene/module_plan.hpp"
 #include "solver/scene/particle_system.hpp"
 #include "solver/scene/run_checkpoint.hpp"
@@ -50,12 +51,19 @@ class RunOutputs {
                                out.bodies_every_steps, 0.0);
     }
     for (Observer* o : observers_) observer_stages_.push_back(sim.stages().add(o->stage_name()));
+    // A distributed run: rank 0 alone holds observers; every rank gathers its part for them.
+    if (const Distribution* d = sim.distribution()) {
+      double any = observers_.empty() ? 0.0 : 1.0;
+      d->comm->max(&any, 1);
+      gathering_ = any > 0;
+    }
     if (resume) {
       restore(*resume);
       return;
     }
-    const StepView view(sim_, meshes_);
-    for (Observer* o : observers_) o->start(view);
+    with_view([&](const StepView& view) {
+      for (Observer* o : observers_) o->start(view);
+    });
   }
 
   // Checkpoints: the .pvd lists, bodies.csv's length, the output count and each observer's
@@ -83,12 +91,19 @@ class RunOutputs {
       StageClock clock(sim_.stages(), output_stage_);
       body_series_->write(step, sim_.time(), sim_.dem()->bodies());
     }
-    const StepView view(sim_, meshes_);
-    for (std::size_t k = 0; k < observers_.size(); ++k) {
-      if (!observers_[k]->due(step)) continue;
-      StageClock clock(sim_.stages(), observer_stages_[k]);
-      observers_[k]->observe(view);
+    if (gathering_) {  // rank 0 says whether an observer is due, then every rank gathers
+      double due = 0.0;
+      for (const Observer* o : observers_) due = std::max(due, o->due(step) ? 1.0 : 0.0);
+      sim_.distribution()->comm->max(&due, 1);
+      if (due == 0.0) return;
     }
+    with_view([&](const StepView& view) {
+      for (std::size_t k = 0; k < observers_.size(); ++k) {
+        if (!observers_[k]->due(step)) continue;
+        StageClock clock(sim_.stages(), observer_stages_[k]);
+        observers_[k]->observe(view);
+      }
+    });
   }
 
   void finish(RunSummary& summary) {
@@ -106,16 +121,32 @@ class RunOutputs {
     if (bodies_) bodies_->restore_state(in);
     outputs_ = in.get<std::int64_t>();
     in.expect(in.get<std::uint64_t>(), observers_.size(), "the number of observers");
-    const StepView view(sim_, meshes_);
-    for (Observer* o : observers_) {
-      if (in.get_string() != o->stage_name())
-        in.fail(std::string("holds the state of another observer than \"") + o->stage_name() +
-                "\"");
-      const std::vector<std::uint8_t> part = in.get_vector<std::uint8_t>();
-      StateReader state(part.data(), part.size(), std::string("observer ") + o->stage_name());
-      o->resume(view, state);
-      state.expect_end();
+    with_view([&](const StepView& view) {
+      for (Observer* o : observers_) {
+        if (in.get_string() != o->stage_name())
+          in.fail(std::string("holds the state of another observer than \"") + o->stage_name() +
+                  "\"");
+        const std::vector<std::uint8_t> part = in.get_vector<std::uint8_t>();
+        StateReader state(part.data(), part.size(), std::string("observer ") + o->stage_name());
+        o->resume(view, state);
+        state.expect_end();
+      }
+    });
+  }
+
+  // Calls `use` with the view of the current step: the simulation's own, or on a distributed
+  // run with observers the step gathered on rank 0 (a collective: every rank comes here).
+  template <class Use>
+  void with_view(Use&& use) {
+    if (!gathering_) {
+      if (observers_.empty() && sim_.distribution()) return;
+      use(StepView(sim_, meshes_));
+      return;
     }
+    const Stopwatch clock;
+    const GatheredStep gathered = gather_step(sim_, *sim_.distribution());
+    sim_.stages().add_seconds(output_stage_, clock.seconds());
+    if (!observers_.empty()) use(StepView(sim_.scene(), gathered, meshes_));
   }
 
   bool needs_shape_meshes() const {
@@ -146,6 +177,7 @@ class RunOutputs {
   int output_stage_;
   std::vector<int> observer_stages_;
   long long outputs_ = 0;
+  bool gathering_ = false;  // a distributed run whose rank 0 has observers
 };
 
 // The state's sections; "run" holds the wall time of the run so far (the summary's).
