@@ -15,6 +15,12 @@ target_link_libraries(rwmi_compare_outputs PRIVATE rwmi_options VTK::IOXML VTK::
 # mpiexec as root (CI) needs Open MPI's two consent variables; --oversubscribe lets 4 ranks
 # share 2 cores.
 set(RWMI_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# Under the sanitizers (scripts/dev sanitize) Open MPI's own start-up allocations are reported
+# as leaks from plug-ins it has unloaded (no symbol to suppress them by): leak checking is off
+# for these tests; address and undefined-behaviour checks stay on.
+if(RWMI_SANITIZE)
+  list(APPEND RWMI_MPI_ENV "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1")
+endif()
 foreach(ranks 2 4)
   add_test(NAME mpi.equivalence.${ranks}_ranks
     COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
