@@ -35,20 +35,16 @@ foreach(ranks 2 4)
             ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/run_${ranks})
   set_tests_properties(mpi.run_outputs.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
     ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
-  # Snapshots composited on rank 0: byte-identical to the run on one rank.
-  add_test(NAME mpi.snapshots.${ranks}_ranks
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshots.sh $<TARGET_FILE:rwmi>
-            ${MPIEXEC_EXECUTABLE} ${ranks} ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json
-            ${CMAKE_CURRENT_BINARY_DIR}/snapshots_${ranks})
-  set_tests_properties(mpi.snapshots.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
-    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
-  # Checkpoints per rank: a run cut at 200 steps and restarted ends byte-identical.
-  add_test(NAME mpi.restart.${ranks}_ranks
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh $<TARGET_FILE:rwmi>
-            ${MPIEXEC_EXECUTABLE} ${ranks} ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json
-            ${CMAKE_CURRENT_BINARY_DIR}/restart_${ranks})
-  set_tests_properties(mpi.restart.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
-    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+  # Snapshots composited on rank 0, and a run cut at 200 steps and restarted from its
+  # per-rank checkpoints: byte-identical to the run on one rank / in one go.
+  foreach(check snapshots restart)
+    add_test(NAME mpi.${check}.${ranks}_ranks
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${check}.sh $<TARGET_FILE:rwmi>
+              ${MPIEXEC_EXECUTABLE} ${ranks} ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json
+              ${CMAKE_CURRENT_BINARY_DIR}/${check}_${ranks})
+    set_tests_properties(mpi.${check}.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+      ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+  endforeach()
 endforeach()
 add_test(NAME mpi.refusals
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_refusals.sh $<TARGET_FILE:rwmi> ${MPIEXEC_EXECUTABLE}
