@@ -3,8 +3,9 @@
 #   scripts/mpi_scaling.sh [BUILD_DIR] [STEPS]
 # The case is tests/benchmarks/mpi/paper_4_fluid_solute.json (the paper's section 4 lattice and
 # solute band without bodies). Strong: the whole case on 1 rank x 1 thread, 1 rank x 2 threads,
-# 2 ranks x 1 thread. Weak: half the box (120 x 120 x 90 nodes, 1e6 particles) on 1 rank x 1
-# thread against the whole on 2 ranks x 1 thread. Prints CSV on stdout: one row per run, times
+# 2 ranks x 1 thread (split along z, across the band, and along y, with the halo exchange
+# overlapped with the even kernel and without). Weak: half the box (120 x 120 x 90 nodes, 1e6
+# particles) on 1 rank x 1 thread against the whole on 2 ranks x 1 thread (split along y). Prints CSV on stdout: one row per run, times
 # per lattice step in ms from each run's summary.json (rank 0's stages; the halo exchange and
 # the solute hand-over the slowest rank's, inside the fluid and solute stages).
 set -euo pipefail
@@ -46,12 +47,12 @@ PY
 }
 
 echo "case,ranks,threads,steps,step_ms,fluid_ms,solute_ms,halo_exchange_ms,halo_MB_per_exchange,solute_handover_ms,solute_sent_per_step"
-# On 2 ranks the chosen decomposition cuts z (the smallest halo), which puts the whole solute
-# band (at mid-height) on one rank; splitting y puts half the band on each.
+# A cut across z (the smallest halo) puts the whole solute band (at mid-height) on one rank;
+# splitting y (what rwmi chooses, weighing the solute) puts half the band on each.
 split_y=(--set numerics.blocks=[1,2,1])
 run strong_1x1 1 1
 run strong_1x2 1 2
-run strong_2x1_z 2 1
+run strong_2x1_z 2 1 --set numerics.blocks=[1,1,2]
 run strong_2x1_y 2 1 "${split_y[@]}"
 run strong_2x1_y_no_overlap 2 1 "${split_y[@]}" --set numerics.overlap_halo=false
 run weak_half_1x1 1 1 "${half[@]}"

@@ -6,8 +6,6 @@
 
 namespace rwmi {
 
-namespace {
-
 int block_start(int b, int cells, int blocks) {
   return static_cast<int>(static_cast<std::int64_t>(b) * cells / blocks);
 }
@@ -25,6 +23,8 @@ double halo_surface(const std::array<int, 3>& p, const std::array<int, 3>& n,
   }
   return s;
 }
+
+namespace {
 
 std::string triple(const std::array<int, 3>& v, const char* sep = " x ") {
   return std::to_string(v[0]) + sep + std::to_string(v[1]) + sep + std::to_string(v[2]);
@@ -62,11 +62,8 @@ void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::arr
                            std::string(1, "xyz"[a]) + " (" + std::to_string(cells[a]) + " nodes)");
 }
 
-std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
-                                 const std::array<bool, 3>& periodic, const std::string& key) {
-  std::array<int, 3> best = {0, 0, 0};
-  double best_surface = std::numeric_limits<double>::infinity();
-  // Ties: the first found wins; z is tried with the largest share first.
+std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells) {
+  std::vector<std::array<int, 3>> found;
   for (int pz = ranks; pz >= 1; --pz) {
     if (ranks % pz) continue;
     for (int py = ranks / pz; py >= 1; --py) {
@@ -74,12 +71,21 @@ std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
       const std::array<int, 3> p = {ranks / pz / py, py, pz};
       bool fits = true;
       for (int a = 0; a < 3; ++a) fits = fits && (p[a] == 1 || cells[a] / p[a] >= kMinBlockNodes);
-      if (!fits) continue;
-      const double s = halo_surface(p, cells, periodic);
-      if (s < best_surface) {
-        best_surface = s;
-        best = p;
-      }
+      if (fits) found.push_back(p);
+    }
+  }
+  return found;
+}
+
+std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
+                                 const std::array<bool, 3>& periodic, const std::string& key) {
+  std::array<int, 3> best = {0, 0, 0};
+  double best_surface = std::numeric_limits<double>::infinity();
+  for (const std::array<int, 3>& p : block_candidates(ranks, cells)) {  // ties: the first wins
+    const double s = halo_surface(p, cells, periodic);
+    if (s < best_surface) {
+      best_surface = s;
+      best = p;
     }
   }
   if (best[0] == 0)

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rwmi {
 
@@ -46,6 +47,15 @@ inline constexpr int kMinBlockNodes = 2 * kHaloLayers;
 std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
                                  const std::array<bool, 3>& periodic,
                                  const std::string& key = "numerics.ranks");
+// Every P_x P_y P_z = ranks with at least kMinBlockNodes nodes per block on each split axis, z
+// given the largest share first (the order choose_blocks breaks ties in).
+std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells);
+// The nodes of one halo layer, summed over the cuts (a periodic seam of a split axis counts)
+// and both directions.
+double halo_surface(const std::array<int, 3>& blocks, const std::array<int, 3>& cells,
+                    const std::array<bool, 3>& periodic);
+// The first node of block b of an axis: floor(b cells / blocks).
+int block_start(int b, int cells, int blocks);
 // Checks a given P (scene key numerics.blocks) against `ranks` and the lattice.
 void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::array<int, 3>& cells,
                      const std::string& key = "numerics.blocks");

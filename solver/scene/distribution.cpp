@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "solver/common/error.hpp"
 #include "solver/common/parallel.hpp"
@@ -38,7 +39,103 @@ struct WireParticle {
   std::uint64_t id;
 };
 
+// The initial solute's share per node layer along each axis (marginals), from the sources:
+// a box or band spreads its count uniformly over the layers it overlaps; a sphere is taken as
+// its bounding box (an estimate); points and file positions fall in their own layer.
+std::array<std::vector<double>, 3> solute_marginals(const Scene& scene, const NodeGrid& g) {
+  std::array<std::vector<double>, 3> m;
+  for (int a = 0; a < 3; ++a) m[a].assign(g.n[a], 0.0);
+  if (!scene.solute.enabled) return m;
+  auto layer_of = [&](double q, int a) {
+    const double c = std::floor((q - g.lo[a]) / g.dx);
+    return c < 0 ? 0 : (c >= g.n[a] ? g.n[a] - 1 : static_cast<int>(c));
+  };
+  auto spread = [&](const Vec3& lo, const Vec3& hi, double count) {
+    for (int a = 0; a < 3; ++a) {
+      const double length = hi[a] - lo[a];
+      if (!(length > 0)) {
+        m[a][layer_of(lo[a], a)] += count;
+        continue;
+      }
+      for (int k = layer_of(lo[a], a); k <= layer_of(hi[a], a); ++k) {
+        const double c0 = g.lo[a] + k * g.dx, c1 = c0 + g.dx;
+        const double overlap = std::min(c1, hi[a]) - std::max(c0, lo[a]);
+        if (overlap > 0) m[a][k] += count * overlap / length;
+      }
+    }
+  };
+  for (const SourceConfig& s : scene.solute.sources) {
+    const auto count = static_cast<double>(s.count);
+    switch (s.kind) {
+      case SourceKind::kBox:
+      case SourceKind::kBand:
+        spread(s.min, s.max, count);
+        break;
+      case SourceKind::kSphere:
+        spread(s.position - Vec3::Constant(s.radius), s.position + Vec3::Constant(s.radius), count);
+        break;
+      case SourceKind::kPoint:
+        spread(s.position, s.position, count);
+        break;
+      case SourceKind::kFile:
+        for (const Vec3& p : s.positions) spread(p, p, 1.0);
+        break;
+    }
+  }
+  return m;
+}
+
+// The split with the least work on the busiest rank (distribution.hpp, choose_blocks_for).
+std::array<int, 3> choose_weighted_blocks(const Scene& scene, const NodeGrid& g, int ranks) {
+  const std::array<int, 3>& n = g.n;
+  const auto marginals = solute_marginals(scene, g);
+  const bool lbm = scene.fluid.model == FlowModel::kLbm;
+  const double node_s = lbm ? kNodeUpdateSeconds : 0.0;
+  const double particle_s = kParticleWalkSeconds / static_cast<double>(scene.numerics.solute_every);
+  std::array<int, 3> best = {0, 0, 0};
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const std::array<int, 3>& p : block_candidates(ranks, n)) {
+    // The share of each block along each axis, then the busiest block (the solute taken as
+    // separable: exact for boxes and bands).
+    std::array<std::vector<double>, 3> share;
+    std::array<std::vector<int>, 3> width;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < p[a]; ++b) {
+        const int k0 = block_start(b, n[a], p[a]), k1 = block_start(b + 1, n[a], p[a]);
+        double s = 0;
+        for (int k = k0; k < k1; ++k) s += marginals[a][k];
+        share[a].push_back(s);
+        width[a].push_back(k1 - k0);
+      }
+    double total = 0;
+    for (double s : share[0]) total += s;
+    double busiest = 0;
+    for (int bz = 0; bz < p[2]; ++bz)
+      for (int by = 0; by < p[1]; ++by)
+        for (int bx = 0; bx < p[0]; ++bx) {
+          const double nodes = static_cast<double>(width[0][bx]) * width[1][by] * width[2][bz];
+          const double particles = total > 0 ? total * (share[0][bx] / total) *
+                                                   (share[1][by] / total) * (share[2][bz] / total)
+                                             : 0.0;
+          busiest = std::max(busiest, nodes * node_s + particles * particle_s);
+        }
+    // The exchange, and a tie-break by the halo surface for scenes without a lattice.
+    const double surface = halo_surface(p, n, g.periodic);
+    const double cost = busiest + surface * (lbm ? kHaloNodeSeconds : 1e-15);
+    if (cost < best_cost * (1 - 1e-9)) {
+      best_cost = cost;
+      best = p;
+    }
+  }
+  if (best[0] == 0) return choose_blocks(ranks, n, g.periodic, "mpirun -np");  // names the error
+  return best;
+}
+
 }  // namespace
+
+std::array<int, 3> choose_blocks_for(const Scene& scene, int ranks) {
+  return choose_weighted_blocks(scene, whole_node_grid(scene), ranks);
+}
 
 NodeGrid whole_node_grid(const Scene& scene) {
   return node_grid_for(scene.domain.solute_domain(), scene.domain.dx);
@@ -53,7 +150,7 @@ Distribution make_distribution(const Scene& scene, Communicator& comm) {
   const std::array<int, 3> cells = d.whole.n;
   std::array<int, 3> blocks = scene.numerics.blocks;
   if (blocks[0] == 0) {
-    blocks = choose_blocks(ranks, cells, d.whole.periodic, "mpirun -np");
+    blocks = choose_weighted_blocks(scene, d.whole, ranks);
   } else {
     validate_blocks(blocks, ranks, cells, "numerics.blocks");
   }

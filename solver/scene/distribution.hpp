@@ -48,6 +48,18 @@ struct Distribution {
 // The decomposition of `scene` over comm.size() ranks (numerics.blocks, or chosen); throws
 // InputError for what a distributed run does not support yet.
 Distribution make_distribution(const Scene& scene, Communicator& comm);
+
+// The split chosen when numerics.blocks is absent: among block_candidates, the one whose
+// busiest block has the least work -- its nodes times kNodeUpdateSeconds (with a lattice)
+// plus its initial solute times kParticleWalkSeconds / solute_every -- plus the halo exchange
+// (kHaloNodeSeconds per halo node per step). The solute per block comes from the sources
+// (solute_marginals in distribution.cpp). The constants are this machine's one-core figures
+// (docs/distributed.md); only their ratios matter. Without solute it is the smallest halo of
+// choose_blocks, up to uneven block sizes.
+inline constexpr double kNodeUpdateSeconds = 17e-9;
+inline constexpr double kParticleWalkSeconds = 50e-9;             // per particle per walk step
+inline constexpr double kHaloNodeSeconds = 2 * 19 * 4 / 2 / 4e9;  // 2 layers, every 2nd step
+std::array<int, 3> choose_blocks_for(const Scene& scene, int ranks);
 // The whole scene's node grid (the lattice's, or the solute's binning grid).
 NodeGrid whole_node_grid(const Scene& scene);
 
