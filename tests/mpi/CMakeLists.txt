@@ -13,8 +13,9 @@ add_executable(rwmi_compare_outputs compare_outputs.cpp)
 target_link_libraries(rwmi_compare_outputs PRIVATE rwmi_options VTK::IOXML VTK::CommonDataModel)
 
 # mpiexec as root (CI) needs Open MPI's two consent variables; --oversubscribe lets 4 ranks
-# share 2 cores.
-set(RWMI_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# share 2 cores. The shared-memory transport's single-copy mode (cross-memory attach) needs
+# ptrace rights that a container may not grant: the tests use plain copies.
+set(RWMI_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 # Under the sanitizers (scripts/dev sanitize) Open MPI's own start-up allocations are reported
 # as leaks from plug-ins it has unloaded (no symbol to suppress them by): leak checking is off
 # for these tests; address and undefined-behaviour checks stay on.
