@@ -125,9 +125,4 @@ BlockLayout make_block_layout(const std::array<int, 3>& cells, const std::array<
   return l;
 }
 
-std::string describe(const BlockLayout& l) {
-  return triple(l.blocks) + " blocks, block (" + triple(l.coords, ", ") + ") of " +
-         triple(l.count) + " nodes";
-}
-
 }  // namespace rwmi

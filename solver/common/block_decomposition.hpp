@@ -36,6 +36,10 @@ struct BlockLayout {
     return {first[0] - halo_lo[0], first[1] - halo_lo[1], first[2] - halo_lo[2]};
   }
   bool split(int axis) const { return blocks[axis] > 1; }
+  // The two passes of an exchange along `axis`: side 0 sends down and receives from above,
+  // side 1 sends up and receives from below (-1: no neighbour there).
+  int send_to(int axis, int side) const { return side == 0 ? rank_lo[axis] : rank_hi[axis]; }
+  int receive_from(int axis, int side) const { return side == 0 ? rank_hi[axis] : rank_lo[axis]; }
   int rank_count() const { return blocks[0] * blocks[1] * blocks[2]; }
 };
 
@@ -68,8 +72,5 @@ int block_of(int i, int cells, int blocks);
 // The rank owning global node (i, j, k).
 int owner_rank(const std::array<int, 3>& node, const std::array<int, 3>& cells,
                const std::array<int, 3>& blocks);
-
-// "2 x 1 x 2 blocks, block (1, 0, 1) of 60 x 120 x 90 nodes"
-std::string describe(const BlockLayout& layout);
 
 }  // namespace rwmi

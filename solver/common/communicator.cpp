@@ -6,12 +6,6 @@
 
 namespace rwmi {
 
-std::uint64_t Communicator::sum_count(std::uint64_t value) {
-  double v = static_cast<double>(value);
-  sum(&v, 1);
-  return static_cast<std::uint64_t>(v);
-}
-
 // With one rank the only partner is itself: a message to itself is copied.
 void SerialCommunicator::sendrecv(const void* send, std::size_t send_bytes, int dest, void* recv,
                                   std::size_t recv_bytes, int source, int) {

@@ -45,11 +45,8 @@ class Communicator {
   // Ends every rank's process with `code` (a failure on one rank must not leave the others
   // waiting in a collective); with one rank, std::exit.
   [[noreturn]] virtual void abort(int code) = 0;
-  // What the world is, for logs and summaries ("1 rank (no MPI)", "Open MPI, 4 ranks").
+  // What the world is, for logs ("1 rank", "MPI, 4 ranks").
   virtual std::string describe() const = 0;
-
-  // Sums of unsigned counts (exact: each stays below 2^53).
-  std::uint64_t sum_count(std::uint64_t value);
 };
 
 // One rank: every operation is the identity.
@@ -78,7 +75,5 @@ class SerialCommunicator final : public Communicator {
 // another MPI launcher) MPI_Init runs then and MPI_Finalize at exit. Started without one, it is
 // a world of one rank and MPI is never initialised.
 Communicator& world_communicator();
-// Whether this build can run on several ranks (was built with MPI).
-bool built_with_mpi();
 
 }  // namespace rwmi

@@ -1,5 +1,6 @@
 #include "solver/common/halo_exchange.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace rwmi {
@@ -39,6 +40,16 @@ void HaloExchange::copy_slab(const SoaField& f, int axis, int lo, int layers, st
   }
 }
 
+int HaloExchange::sent_layer(int axis, int side, int layers) const {
+  const int lo_halo = layout_.halo_lo[axis];
+  return side == 0 ? lo_halo : lo_halo + layout_.count[axis] - layers;
+}
+
+int HaloExchange::filled_layer(int axis, int side, int layers) const {
+  const int lo_halo = layout_.halo_lo[axis];
+  return side == 0 ? lo_halo + layout_.count[axis] : lo_halo - layers;
+}
+
 void HaloExchange::exchange(const SoaField& field, int layers) {
   bytes_sent_ = 0;
   for (int a = 0; a < 3; ++a) {
@@ -46,17 +57,14 @@ void HaloExchange::exchange(const SoaField& field, int layers) {
     const std::size_t bytes = slab_bytes(field, a, layers);
     send_.resize(bytes);
     recv_.resize(bytes);
-    const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
     // The first interior layers go down, the hi halo is filled from above; then the reverse.
     for (int side = 0; side < 2; ++side) {
-      const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
-      const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
-      const int send_from = side == 0 ? lo_halo : end - layers;
-      const int recv_into = side == 0 ? end : lo_halo - layers;
-      if (dest >= 0) copy_slab(field, a, send_from, layers, send_.data(), true);
+      const int dest = layout_.send_to(a, side), source = layout_.receive_from(a, side);
+      if (dest >= 0) copy_slab(field, a, sent_layer(a, side, layers), layers, send_.data(), true);
       comm_.sendrecv(send_.data(), dest >= 0 ? bytes : 0, dest, recv_.data(),
                      source >= 0 ? bytes : 0, source, 2 * a + side);
-      if (source >= 0) copy_slab(field, a, recv_into, layers, recv_.data(), false);
+      if (source >= 0)
+        copy_slab(field, a, filled_layer(a, side, layers), layers, recv_.data(), false);
       if (dest >= 0) bytes_sent_ += bytes;
     }
   }
@@ -67,24 +75,21 @@ void HaloExchange::accumulate(double* field) {
   for (int a = 2; a >= 0; --a) {
     if (!layout_.split(a)) continue;
     const std::size_t bytes = slab_bytes(f, a, 1);
-    const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
+    send_.resize(bytes);
+    recv_.resize(bytes);
     for (int side = 0; side < 2; ++side) {
-      // Side 0: the lower halo's inner layer goes down, onto the neighbour's last interior
-      // layer; side 1: the upper one goes up, onto its first.
-      const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
-      const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
-      const int halo = side == 0 ? lo_halo - 1 : end;
-      const int onto = side == 0 ? end - 1 : lo_halo;
-      send_.assign(bytes, 0);
-      recv_.assign(bytes, 0);
+      // The reverse of an exchange pass: side 0 sends the lower halo's inner layer down, onto
+      // the neighbour's last interior layer; side 1 the upper one up, onto its first.
+      const int dest = layout_.send_to(a, side), source = layout_.receive_from(a, side);
+      const int halo = filled_layer(a, 1 - side, 1);
       if (dest >= 0) copy_slab(f, a, halo, 1, send_.data(), true);
       comm_.sendrecv(send_.data(), dest >= 0 ? bytes : 0, dest, recv_.data(),
                      source >= 0 ? bytes : 0, source, 10 + 2 * a + side);
       if (dest >= 0) {  // zero the halo that was sent
-        std::vector<std::uint8_t> zeros(bytes, 0);
-        copy_slab(f, a, halo, 1, zeros.data(), false);
+        std::fill(send_.begin(), send_.end(), std::uint8_t{0});
+        copy_slab(f, a, halo, 1, send_.data(), false);
       }
-      if (source >= 0) add_slab(field, a, onto, recv_.data());
+      if (source >= 0) add_slab(field, a, sent_layer(a, 1 - side, 1), recv_.data());
     }
   }
 }
@@ -119,15 +124,12 @@ void HaloExchange::start(const SoaField& field, int layers) {
   posted_axis_ = a;
   posted_layers_ = layers;
   const std::size_t bytes = slab_bytes(field, a, layers);
-  const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
   for (int side = 0; side < 2; ++side) {
-    const int dest = side == 0 ? layout_.rank_lo[a] : layout_.rank_hi[a];
-    const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
+    const int dest = layout_.send_to(a, side), source = layout_.receive_from(a, side);
     posted_send_[side].resize(bytes);
     posted_recv_[side].resize(bytes);
     if (dest >= 0)
-      copy_slab(field, a, side == 0 ? lo_halo : end - layers, layers, posted_send_[side].data(),
-                true);
+      copy_slab(field, a, sent_layer(a, side, layers), layers, posted_send_[side].data(), true);
     comm_.post_sendrecv(posted_send_[side].data(), dest >= 0 ? bytes : 0, dest,
                         posted_recv_[side].data(), source >= 0 ? bytes : 0, source, 2 * a + side);
     if (dest >= 0) bytes_sent_ += bytes;
@@ -137,13 +139,9 @@ void HaloExchange::start(const SoaField& field, int layers) {
 void HaloExchange::finish(const SoaField& field) {
   comm_.wait_posted();
   const int a = posted_axis_, layers = posted_layers_;
-  const int lo_halo = layout_.halo_lo[a], end = lo_halo + layout_.count[a];
-  for (int side = 0; side < 2; ++side) {
-    const int source = side == 0 ? layout_.rank_hi[a] : layout_.rank_lo[a];
-    if (source >= 0)
-      copy_slab(field, a, side == 0 ? end : lo_halo - layers, layers, posted_recv_[side].data(),
-                false);
-  }
+  for (int side = 0; side < 2; ++side)
+    if (layout_.receive_from(a, side) >= 0)
+      copy_slab(field, a, filled_layer(a, side, layers), layers, posted_recv_[side].data(), false);
 }
 
 }  // namespace rwmi

@@ -49,6 +49,11 @@ class HaloExchange {
   void copy_slab(const SoaField& f, int axis, int lo, int layers, std::uint8_t* buffer,
                  bool pack) const;
   std::size_t slab_bytes(const SoaField& f, int axis, int layers) const;
+  // The first of the `layers` layers a pass (BlockLayout::send_to) sends: the interior's first
+  // ones (side 0) or last ones (side 1); and the first halo layer it fills, above (side 0) or
+  // below (side 1) the interior.
+  int sent_layer(int axis, int side, int layers) const;
+  int filled_layer(int axis, int side, int layers) const;
   void add_slab(double* field, int axis, int layer, const std::uint8_t* buffer) const;
 
   Communicator& comm_;

@@ -172,8 +172,6 @@ class MpiCommunicator final : public Communicator {
   std::vector<MPI_Request> posted_;
 };
 
-}  // namespace
-
 // Whether a launcher (mpirun / mpiexec of Open MPI or MPICH, srun with PMI) started this
 // process. Without one, MPI is not initialised at all: a plain `rwmi run` is a world of one rank
 // and pays nothing for MPI (Open MPI's singleton start creates session files and shared memory,
@@ -184,6 +182,8 @@ bool launched_by_mpi() {
   return false;
 }
 
+}  // namespace
+
 Communicator& world_communicator() {
   if (!launched_by_mpi()) {
     static SerialCommunicator alone;
@@ -191,10 +191,6 @@ Communicator& world_communicator() {
   }
   static MpiCommunicator world;
   return world;
-}
-
-bool built_with_mpi() {
-  return true;
 }
 
 }  // namespace rwmi

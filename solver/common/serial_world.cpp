@@ -9,8 +9,4 @@ Communicator& world_communicator() {
   return world;
 }
 
-bool built_with_mpi() {
-  return false;
-}
-
 }  // namespace rwmi

@@ -98,9 +98,8 @@ int LatticeSolver<T>::crossed_face(index_t n, int dir) const {
   int face = -1;
   for (int a = 0; a < 3; ++a) {
     const int t = c[a] + kE[dir][a];
-    if (config_.periodic(a) || (t >= 0 && t < n_[a])) continue;
+    if (!beyond_linked_face(a, t)) continue;  // inside, periodic or a block side (the halo)
     const int f = 2 * a + (t < 0 ? 0 : 1);
-    if (!config_.has_links(f)) continue;  // a block side: the halo holds the neighbour
     if (face < 0 ||
         detail::priority(config_.faces[f].kind) > detail::priority(config_.faces[face].kind))
       face = f;
@@ -194,8 +193,7 @@ void LatticeSolver<T>::complete_particle_link(BoundaryLink& b) const {
   for (int a = 0; a < 3; ++a) {
     fwd[a] = wrap(c[a] + kE[b.dir][a], n_[a]);
     const int t = c[a] - kE[b.dir][a];
-    back_outside = back_outside || (t < 0 && config_.has_links(2 * a)) ||
-                   (t >= n_[a] && config_.has_links(2 * a + 1));
+    back_outside = back_outside || beyond_linked_face(a, t);
     bwd[a] = wrap(t, n_[a]);
   }
   b.partner = fwd[0] + nx * (fwd[1] + ny * static_cast<index_t>(fwd[2]));

@@ -84,6 +84,10 @@ class LatticeSolver final : public LbmSolver {
   void coordinates(index_t n, int (&c)[3]) const;  // 32-bit divisions while N < 2^32
   index_t neighbour(index_t n, int dx, int dy, int dz) const;
   bool crosses_wall(index_t n, int dir) const;  // n + e_dir outside a non-periodic face
+  // Coordinate t on axis a lies beyond a face that has links (not periodic, not a block side).
+  bool beyond_linked_face(int a, int t) const {
+    return (t < 0 && config_.has_links(2 * a)) || (t >= n_[a] && config_.has_links(2 * a + 1));
+  }
   index_t population_slot(int i, index_t n) const;
   T post_collision(View v, int j, index_t y) const;
   void initialise_populations();
@@ -187,8 +191,9 @@ class LatticeSolver final : public LbmSolver {
   std::array<index_t, 7 * kQ> plain_counts_{};  // links per key
   std::array<Vec3, 7> plain_momentum_{};        // per face (0..5) and the solid surface (6)
   index_t bad_cell_ = -1;
-  RowRuns overlap_runs_[2];                // interior rows, halo rows (an overlapped halo exchange)
-  std::vector<RowRuns> interior_batches_;  // the interior rows in batches
+  // An overlapped halo exchange: the interior rows in batches, and the halo rows.
+  std::vector<RowRuns> interior_batches_;
+  RowRuns halo_runs_;
 };
 
 }  // namespace rwmi::lbm

@@ -73,8 +73,7 @@ bool LatticeSolver<T>::crosses_wall(index_t n, int dir) const {
   coordinates(n, c);
   for (int a = 0; a < 3; ++a) {
     const int t = c[a] + kE[dir][a];
-    if ((t < 0 && config_.has_links(2 * a)) || (t >= n_[a] && config_.has_links(2 * a + 1)))
-      return true;
+    if (beyond_linked_face(a, t)) return true;
   }
   return false;
 }
@@ -232,7 +231,7 @@ void LatticeSolver<T>::step() {
 // the halo rows; the guard's first failing cell is the earlier pass's.
 template <class T>
 int LatticeSolver<T>::run_aa_even_overlapped(const VelocityOut& vel, const SoaField& populations) {
-  if (interior_batches_.empty() && overlap_runs_[1].empty()) split_rows_for_overlap();
+  if (interior_batches_.empty() && halo_runs_.empty()) split_rows_for_overlap();
   exchange_.start(populations);
   // The interior in batches, the messages driven on between them (MPI moves a large message
   // only inside its calls, unless it has a progress thread).
@@ -245,7 +244,7 @@ int LatticeSolver<T>::run_aa_even_overlapped(const VelocityOut& vel, const SoaFi
     if (exchange_.progress) exchange_.progress();
   }
   exchange_.finish(populations);
-  const int bad_halo = run_aa_even(vel, &overlap_runs_[1]);
+  const int bad_halo = run_aa_even(vel, &halo_runs_);
   if (bad) bad_cell_ = cell;
   return bad + bad_halo;
 }
@@ -267,9 +266,10 @@ void LatticeSolver<T>::split_rows_for_overlap() {
   auto halo_row = [&](int j, int k) {
     return j < lo[1] || j >= ny - hi[1] || k < lo[2] || k >= nz - hi[2];
   };
+  RowRuns interior;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
-      auto& runs = overlap_runs_[halo_row(j, k) ? 1 : 0];
+      RowRuns& runs = halo_row(j, k) ? halo_runs_ : interior;
       const index_t r = j + static_cast<index_t>(ny) * k;
       if (!runs.empty() && runs.back().second == r && runs.back().second - runs.back().first < kRun)
         ++runs.back().second;
@@ -277,7 +277,6 @@ void LatticeSolver<T>::split_rows_for_overlap() {
         runs.push_back({r, r + 1});
     }
   constexpr std::size_t kBatches = 16;
-  const RowRuns& interior = overlap_runs_[0];
   const std::size_t per = (interior.size() + kBatches - 1) / kBatches;
   for (std::size_t i = 0; i < interior.size(); i += per)
     interior_batches_.emplace_back(

@@ -58,12 +58,9 @@ void bin_concentration(const SoluteParticles& particles, double mass_per_particl
   // outermost node on other axes (f = 0 there puts the whole weight on that node).
   out.assign(grid.node_count(), 0.0);
   for (std::size_t p = 0; p < particles.size(); ++p) {
-    const AxisStencil sx = axis_stencil(particles.x[p], grid.lo.x(), grid.dx, grid.n[0],
-                                        grid.periodic[0], grid.first[0], grid.whole[0]);
-    const AxisStencil sy = axis_stencil(particles.y[p], grid.lo.y(), grid.dx, grid.n[1],
-                                        grid.periodic[1], grid.first[1], grid.whole[1]);
-    const AxisStencil sz = axis_stencil(particles.z[p], grid.lo.z(), grid.dx, grid.n[2],
-                                        grid.periodic[2], grid.first[2], grid.whole[2]);
+    const AxisStencil sx = axis_stencil(particles.x[p], grid, 0);
+    const AxisStencil sy = axis_stencil(particles.y[p], grid, 1);
+    const AxisStencil sz = axis_stencil(particles.z[p], grid, 2);
     const int is[2] = {sx.i0, sx.i1}, js[2] = {sy.i0, sy.i1}, ks[2] = {sz.i0, sz.i1};
     const double wx[2] = {1.0 - sx.f, sx.f}, wy[2] = {1.0 - sy.f, sy.f}, wz[2] = {1.0 - sz.f, sz.f};
     for (int c = 0; c < 2; ++c)

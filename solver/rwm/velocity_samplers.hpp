@@ -74,7 +74,6 @@ struct AxisStencil {
   double f;
 };
 
-//
 // On a rank's block (NodeGrid::first and whole, distributed runs) the stencil is that of the
 // whole grid -- the same g and weights, bit for bit -- with its node indices shifted by
 // -first into the block; a periodic axis does not wrap there (the halo holds the nodes across
@@ -108,6 +107,12 @@ inline AxisStencil axis_stencil(double p, double lo, double dx, int n, bool peri
   return block_indices({i0, i0 + 1, g - fl}, local_n, first, whole);
 }
 
+// The stencil of coordinate p on axis a of `grid`.
+inline AxisStencil axis_stencil(double p, const NodeGrid& grid, int a) {
+  return axis_stencil(p, grid.lo[a], grid.dx, grid.n[a], grid.periodic[a], grid.first[a],
+                      grid.whole[a]);
+}
+
 // Lattice velocity field on a NodeGrid, components as SoA arrays of float or double; the
 // arrays are not owned and must outlive the sampler. Values are in any unit: the interpolated
 // velocity times `to_si` is m/s (the LBM hands over lattice units in float with to_si = dx/dt;
@@ -124,12 +129,9 @@ struct LatticeVelocityFieldT {
   double to_si = 1.0;
 
   void sample(double x, double y, double z, double& vx, double& vy, double& vz) const {
-    const AxisStencil sx = axis_stencil(x, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0],
-                                        grid.first[0], grid.whole[0]);
-    const AxisStencil sy = axis_stencil(y, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1],
-                                        grid.first[1], grid.whole[1]);
-    const AxisStencil sz = axis_stencil(z, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2],
-                                        grid.first[2], grid.whole[2]);
+    const AxisStencil sx = axis_stencil(x, grid, 0);
+    const AxisStencil sy = axis_stencil(y, grid, 1);
+    const AxisStencil sz = axis_stencil(z, grid, 2);
     const std::ptrdiff_t nx = grid.n[0], nxy = nx * grid.n[1];
     const std::ptrdiff_t r00 = sy.i0 * nx + sz.i0 * nxy, r10 = sy.i1 * nx + sz.i0 * nxy;
     const std::ptrdiff_t r01 = sy.i0 * nx + sz.i1 * nxy, r11 = sy.i1 * nx + sz.i1 * nxy;
@@ -151,8 +153,12 @@ struct LatticeVelocityFieldT {
 
   // The same stencil as axis_stencil for m <= kMaxBlock coordinates of one axis, in the form
   // i1 = i0 + 1 (or the seam) with the clamped half cells expressed as f = 0 or f = 1.
-  static void block_stencil(const double* q, int m, double lo, double dx, int n, bool periodic,
-                            int first, int whole, int* i0, int* i1, double* f) {
+  static void block_stencil(const double* q, int m, const NodeGrid& grid, int axis, int* i0,
+                            int* i1, double* f) {
+    const double lo = grid.lo[axis], dx = grid.dx;
+    const bool periodic = grid.periodic[axis];
+    const int first = grid.first[axis], whole = grid.whole[axis];
+    int n = grid.n[axis];
     const int local_n = n;
     const bool block = whole > 0;  // a rank's block: the whole grid's stencil, shifted
     if (block) n = whole;
@@ -196,12 +202,9 @@ struct LatticeVelocityFieldT {
     int ix0[kMaxBlock], ix1[kMaxBlock], iy0[kMaxBlock], iy1[kMaxBlock], iz0[kMaxBlock],
         iz1[kMaxBlock];
     double fx[kMaxBlock], fy[kMaxBlock], fz[kMaxBlock];
-    block_stencil(x, m, grid.lo.x(), grid.dx, grid.n[0], grid.periodic[0], grid.first[0],
-                  grid.whole[0], ix0, ix1, fx);
-    block_stencil(y, m, grid.lo.y(), grid.dx, grid.n[1], grid.periodic[1], grid.first[1],
-                  grid.whole[1], iy0, iy1, fy);
-    block_stencil(z, m, grid.lo.z(), grid.dx, grid.n[2], grid.periodic[2], grid.first[2],
-                  grid.whole[2], iz0, iz1, fz);
+    block_stencil(x, m, grid, 0, ix0, ix1, fx);
+    block_stencil(y, m, grid, 1, iy0, iy1, fy);
+    block_stencil(z, m, grid, 2, iz0, iz1, fz);
     // Node indices in 64 bits: lattices of up to 2^34 nodes are accepted, and i + nx j + nxy k
     // overflows an int beyond 2^31 (tests/unit/rwm: test_velocity_sampler_indices).
     const std::int64_t nx = grid.n[0], nxy = nx * grid.n[1];

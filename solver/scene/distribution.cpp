@@ -24,13 +24,14 @@ void refuse_unsupported(const Scene& scene, int ranks) {
   if (scene.output.dispersion.enabled) throw InputError("output.dispersion", "(present)", why);
 }
 
+// The whole grid's cell of coordinate q on one axis, clamped to the grid.
+int cell_index(double q, const NodeGrid& g, int a) {
+  const double c = std::floor((q - g.lo[a]) / g.dx);
+  return c < 0 ? 0 : (c >= g.n[a] ? g.n[a] - 1 : static_cast<int>(c));
+}
+
 std::array<int, 3> cell_of(const Vec3& p, const NodeGrid& g) {
-  std::array<int, 3> c{};
-  for (int a = 0; a < 3; ++a) {
-    const double q = std::floor((p[a] - g.lo[a]) / g.dx);
-    c[a] = q < 0 ? 0 : (q >= g.n[a] ? g.n[a] - 1 : static_cast<int>(q));
-  }
-  return c;
+  return {cell_index(p[0], g, 0), cell_index(p[1], g, 1), cell_index(p[2], g, 2)};
 }
 
 // A particle on the wire: its position and id.
@@ -46,10 +47,7 @@ std::array<std::vector<double>, 3> solute_marginals(const Scene& scene, const No
   std::array<std::vector<double>, 3> m;
   for (int a = 0; a < 3; ++a) m[a].assign(g.n[a], 0.0);
   if (!scene.solute.enabled) return m;
-  auto layer_of = [&](double q, int a) {
-    const double c = std::floor((q - g.lo[a]) / g.dx);
-    return c < 0 ? 0 : (c >= g.n[a] ? g.n[a] - 1 : static_cast<int>(c));
-  };
+  auto layer_of = [&](double q, int a) { return cell_index(q, g, a); };
   auto spread = [&](const Vec3& lo, const Vec3& hi, double count) {
     for (int a = 0; a < 3; ++a) {
       const double length = hi[a] - lo[a];
@@ -133,6 +131,20 @@ std::array<int, 3> choose_weighted_blocks(const Scene& scene, const NodeGrid& g,
 
 }  // namespace
 
+void append_particle(Bytes& out, const SoluteParticles& p, std::size_t i) {
+  const WireParticle w{p.x[i], p.y[i], p.z[i], p.id[i]};
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(&w);
+  out.insert(out.end(), bytes, bytes + sizeof w);
+}
+
+void unpack_particles(const Bytes& in, SoluteParticles& p) {
+  for (std::size_t k = 0; k < in.size() / sizeof(WireParticle); ++k) {
+    WireParticle w;
+    std::memcpy(&w, in.data() + k * sizeof w, sizeof w);
+    p.push_back(Vec3(w.x, w.y, w.z), w.id);
+  }
+}
+
 std::array<int, 3> choose_blocks_for(const Scene& scene, int ranks) {
   return choose_weighted_blocks(scene, whole_node_grid(scene), ranks);
 }
@@ -197,22 +209,6 @@ void keep_own_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Di
 
 namespace {
 
-void append(Bytes& out, const SoluteParticles& p, std::size_t i) {
-  const WireParticle w{p.x[i], p.y[i], p.z[i], p.id[i]};
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(&w);
-  out.insert(out.end(), bytes, bytes + sizeof w);
-}
-
-std::size_t unpack(const Bytes& in, SoluteParticles& p) {
-  const std::size_t count = in.size() / sizeof(WireParticle);
-  for (std::size_t k = 0; k < count; ++k) {
-    WireParticle w;
-    std::memcpy(&w, in.data() + k * sizeof w, sizeof w);
-    p.push_back(Vec3(w.x, w.y, w.z), w.id);
-  }
-  return count;
-}
-
 // The block (per axis) holding the cell of p.
 std::array<int, 3> block_coords(const Vec3& p, const Distribution& d) {
   const std::array<int, 3> c = cell_of(p, d.whole);
@@ -239,8 +235,7 @@ std::uint8_t destination_class(const Vec3& p, const Distribution& d) {
   std::uint8_t cls = 0;
   for (int a = 0; a < 3; ++a) {
     if (!l.split(a)) continue;
-    const double q = std::floor((p[a] - d.whole.lo[a]) / d.whole.dx);
-    const int c = q < 0 ? 0 : (q >= d.whole.n[a] ? d.whole.n[a] - 1 : static_cast<int>(q));
+    const int c = cell_index(p[a], d.whole, a);
     if (c >= l.first[a] && c < l.first[a] + l.count[a]) continue;
     const int s = block_offset(block_of(c, l.cells[a], l.blocks[a]), l.coords[a], l.blocks[a],
                                d.whole.periodic[a]);
@@ -254,9 +249,9 @@ std::uint8_t destination_class(const Vec3& p, const Distribution& d) {
 void migrate_to_owners(SoluteParticles& movers, SoluteParticles& particles, const Distribution& d) {
   std::vector<Bytes> out(d.comm->size());
   for (std::size_t i = 0; i < movers.size(); ++i)
-    append(out[owner_of(movers.position(i), d)], movers, i);
+    append_particle(out[owner_of(movers.position(i), d)], movers, i);
   const std::vector<Bytes> in = d.comm->exchange(out);
-  for (const Bytes& b : in) unpack(b, particles);
+  for (const Bytes& b : in) unpack_particles(b, particles);
 }
 
 // One axis after the other, to the neighbour across each side (two messages each way: the
@@ -273,20 +268,19 @@ void migrate_to_neighbours(SoluteParticles& movers, SoluteParticles& particles,
       const int s = block_offset(block_coords(movers.position(i), d)[a], l.coords[a], l.blocks[a],
                                  d.whole.periodic[a]);
       if (s == 0) continue;
-      append(out[s < 0 ? 0 : 1], movers, i);
+      append_particle(out[s < 0 ? 0 : 1], movers, i);
       keep[i] = false;
     }
     movers.remove_if_not(keep);
     for (int side = 0; side < 2; ++side) {
-      const int dest = side == 0 ? l.rank_lo[a] : l.rank_hi[a];
-      const int source = side == 0 ? l.rank_hi[a] : l.rank_lo[a];
+      const int dest = l.send_to(a, side), source = l.receive_from(a, side);
       std::uint64_t count = out[side].size(), incoming = 0;
       d.comm->sendrecv(&count, dest >= 0 ? sizeof count : 0, dest, &incoming,
                        source >= 0 ? sizeof incoming : 0, source, 100 + 2 * a + side);
       Bytes in(source >= 0 ? incoming : 0);
       d.comm->sendrecv(out[side].data(), dest >= 0 ? out[side].size() : 0, dest, in.data(),
                        in.size(), source, 200 + 2 * a + side);
-      unpack(in, movers);  // on, if it must cross a later axis too
+      unpack_particles(in, movers);  // on, if it must cross a later axis too
     }
   }
   for (std::size_t i = 0; i < movers.size(); ++i)
@@ -347,11 +341,10 @@ std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& par
         pooled.push_back(h);
       }
     std::uint64_t threshold = ~std::uint64_t{0};
-    if (static_cast<std::int64_t>(pooled.size()) > k && k > 0) {
+    if (static_cast<std::int64_t>(pooled.size()) > k) {
       std::nth_element(pooled.begin(), pooled.begin() + (k - 1), pooled.end());
       threshold = pooled[static_cast<std::size_t>(k - 1)];
     }
-    if (k <= 0) threshold = 0;
     for (Bytes& r : reply) {
       r.resize(sizeof threshold);
       std::memcpy(r.data(), &threshold, sizeof threshold);
@@ -362,7 +355,7 @@ std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& par
   std::memcpy(&threshold, got[0].data(), sizeof threshold);
   std::vector<std::int64_t> chosen;
   for (const io::index_t i : mine)  // the global k smallest are among each rank's own k smallest
-    if (k > 0 && io::subsample_hash(particles.id[i]) <= threshold) chosen.push_back(i);
+    if (io::subsample_hash(particles.id[i]) <= threshold) chosen.push_back(i);
   return chosen;
 }
 

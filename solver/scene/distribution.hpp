@@ -84,10 +84,37 @@ struct Migration {
 };
 Migration migrate_solutes(SoluteParticles& particles, SoluteLedger& ledger, const Distribution& d);
 
-// output.particles.subsample on several ranks: the indices of this rank's particles among the
-// k whose ids have the smallest subsample_hash over all ranks -- the same particles as on one
-// rank (solver/io/vtk_writers.hpp). Each rank sends rank 0 its own k smallest hashes, rank 0
-// sends back the k-th smallest of all.
+// A solute particle on the wire: appended to `out` as its position and id (32 bytes), and every
+// particle in `in` appended to `p`.
+void append_particle(Bytes& out, const SoluteParticles& p, std::size_t i);
+void unpack_particles(const Bytes& in, SoluteParticles& p);
+
+// The nodes of a field on this rank's extended block from its first interior node on: the
+// interior and `extra` more layers above it per axis (an output piece's shared layer), x
+// fastest.
+template <class T>
+std::vector<T> interior_box(const std::vector<T>& block, const BlockLayout& l,
+                            const std::array<int, 3>& extra = {0, 0, 0}) {
+  const std::array<int, 3> e = l.extended();
+  const std::array<int, 3> n = {l.count[0] + extra[0], l.count[1] + extra[1],
+                                l.count[2] + extra[2]};
+  std::vector<T> out;
+  out.reserve(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+  for (int k = l.halo_lo[2]; k < l.halo_lo[2] + n[2]; ++k)
+    for (int j = l.halo_lo[1]; j < l.halo_lo[1] + n[1]; ++j) {
+      const auto row =
+          block.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(e[0]) *
+                                                          (j + static_cast<std::size_t>(e[1]) * k) +
+                                                      l.halo_lo[0]);
+      out.insert(out.end(), row, row + n[0]);
+    }
+  return out;
+}
+
+// output.particles.subsample = k > 0 on several ranks: the indices of this rank's particles
+// among the k whose ids have the smallest subsample_hash over all ranks -- the same particles
+// as on one rank (solver/io/vtk_writers.hpp). Each rank sends rank 0 its own k smallest
+// hashes, rank 0 sends back the k-th smallest of all.
 std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& particles,
                                                       std::int64_t k, Communicator& comm);
 

@@ -6,24 +6,12 @@ namespace rwmi::scene {
 
 namespace {
 
-// This rank's interior nodes of a block field, as bytes.
-Bytes interior_bytes(const std::vector<double>& block, const BlockLayout& l) {
-  const std::array<int, 3> e = l.extended();
-  Bytes out;
-  out.reserve(static_cast<std::size_t>(l.count[0]) * l.count[1] * l.count[2] * sizeof(double));
-  for (int k = l.halo_lo[2]; k < l.halo_lo[2] + l.count[2]; ++k)
-    for (int j = l.halo_lo[1]; j < l.halo_lo[1] + l.count[1]; ++j) {
-      const std::size_t row =
-          static_cast<std::size_t>(e[0]) * (j + static_cast<std::size_t>(e[1]) * k) + l.halo_lo[0];
-      const auto* first = reinterpret_cast<const std::uint8_t*>(block.data() + row);
-      out.insert(out.end(), first, first + l.count[0] * sizeof(double));
-    }
-  return out;
-}
-
 // Rank 0: the whole field from every rank's interior (empty elsewhere).
 std::vector<double> gather_field(const std::vector<double>& block, const Distribution& d) {
-  const std::vector<Bytes> parts = d.comm->gather(interior_bytes(block, d.layout), 0);
+  const std::vector<double> mine = interior_box(block, d.layout);
+  Bytes bytes(mine.size() * sizeof(double));
+  std::memcpy(bytes.data(), mine.data(), bytes.size());
+  const std::vector<Bytes> parts = d.comm->gather(bytes, 0);
   std::vector<double> whole;
   if (d.layout.rank != 0) return whole;
   const NodeGrid& g = d.whole;
@@ -43,23 +31,10 @@ std::vector<double> gather_field(const std::vector<double>& block, const Distrib
 
 // Rank 0: every rank's particles, rank by rank.
 SoluteParticles gather_particles(const SoluteParticles& mine, const Distribution& d) {
-  struct Wire {
-    double x, y, z;
-    std::uint64_t id;
-  };
-  Bytes bytes(mine.size() * sizeof(Wire));
-  for (std::size_t i = 0; i < mine.size(); ++i) {
-    const Wire w{mine.x[i], mine.y[i], mine.z[i], mine.id[i]};
-    std::memcpy(bytes.data() + i * sizeof w, &w, sizeof w);
-  }
-  const std::vector<Bytes> parts = d.comm->gather(bytes, 0);
+  Bytes bytes;
+  for (std::size_t i = 0; i < mine.size(); ++i) append_particle(bytes, mine, i);
   SoluteParticles all;
-  for (const Bytes& p : parts)
-    for (std::size_t i = 0; i < p.size() / sizeof(Wire); ++i) {
-      Wire w;
-      std::memcpy(&w, p.data() + i * sizeof w, sizeof w);
-      all.push_back(Vec3(w.x, w.y, w.z), w.id);
-    }
+  for (const Bytes& part : d.comm->gather(bytes, 0)) unpack_particles(part, all);
   return all;
 }
 

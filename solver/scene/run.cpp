@@ -215,9 +215,9 @@ std::optional<io::Checkpoint> restore_simulation(Simulation& sim, const RunOptio
   return restart;
 }
 
-// The solute per rank at the start: the chosen decomposition balances the lattice, not the
-// solute, and a band or a point source can sit on one rank (the paper's section 4 band lies in
-// one z-layer: a cut across z leaves it all to one rank).
+// The solute per rank at the start: a split given by numerics.blocks, or a source the chosen
+// split can only estimate (a sphere), can leave one rank with more than its share (the paper's
+// section 4 band lies in one z-layer: a cut across z leaves it all to one rank).
 void report_solute_balance(const Simulation& sim, Communicator& comm, std::FILE* log) {
   double most = static_cast<double>(sim.solutes().size());
   const double total = sum_over_ranks(most, comm);
@@ -264,10 +264,11 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   if (options.comm && options.comm->size() > 1)
     distribution = make_distribution(scene, *options.comm);
   const bool root = !distribution || distribution->layout.rank == 0;
-  if (options.log && distribution)
-    std::fprintf(
-        options.log, "distributed: %s on %s\n", options.comm->describe().c_str(),
-        describe(distribution->layout).substr(0, describe(distribution->layout).find(',')).c_str());
+  if (options.log && distribution) {
+    const std::array<int, 3>& b = distribution->layout.blocks;
+    std::fprintf(options.log, "distributed: %s on %d x %d x %d blocks\n",
+                 options.comm->describe().c_str(), b[0], b[1], b[2]);
+  }
   Simulation sim(scene, distribution ? &*distribution : nullptr);
   if (distribution) report_solute_balance(sim, *options.comm, options.log);
   double wall_before = 0.0;  // of the checkpointed run [s]

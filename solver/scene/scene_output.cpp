@@ -35,18 +35,7 @@ std::vector<T> piece_of(std::vector<T> block, const BlockLayout& l, HaloExchange
   halo.exchange(SoaField{block.data(), static_cast<std::int64_t>(block.size()), 1,
                          static_cast<int>(sizeof(T))},
                 1);
-  const std::array<int, 3> e = l.extended(), o = piece_overlap(l);
-  std::vector<T> out;
-  out.reserve(static_cast<std::size_t>(l.count[0] + o[0]) * (l.count[1] + o[1]) *
-              (l.count[2] + o[2]));
-  for (int k = l.halo_lo[2]; k < l.halo_lo[2] + l.count[2] + o[2]; ++k)
-    for (int j = l.halo_lo[1]; j < l.halo_lo[1] + l.count[1] + o[1]; ++j) {
-      const std::size_t row =
-          static_cast<std::size_t>(e[0]) * (j + static_cast<std::size_t>(e[1]) * k);
-      out.insert(out.end(), block.begin() + row + l.halo_lo[0],
-                 block.begin() + row + l.halo_lo[0] + l.count[0] + o[0]);
-    }
-  return out;
+  return interior_box(block, l, piece_overlap(l));
 }
 
 }  // namespace
