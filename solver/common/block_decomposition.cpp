@@ -48,7 +48,8 @@ int owner_rank(const std::array<int, 3>& node, const std::array<int, 3>& cells,
 }
 
 void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::array<int, 3>& cells,
-                     const std::string& key) {
+                     const std::string& key, int layers) {
+  const int min_nodes = min_block_nodes(layers);
   for (int a = 0; a < 3; ++a)
     if (blocks[a] < 1)
       throw InputError(key, "[" + triple(blocks, ", ") + "]", "positive blocks per axis");
@@ -56,13 +57,14 @@ void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::arr
     throw InputError(key, "[" + triple(blocks, ", ") + "]",
                      "blocks whose product is the number of ranks, " + std::to_string(ranks));
   for (int a = 0; a < 3; ++a)
-    if (blocks[a] > 1 && cells[a] / blocks[a] < kMinBlockNodes)
+    if (blocks[a] > 1 && cells[a] / blocks[a] < min_nodes)
       throw InputError(key, "[" + triple(blocks, ", ") + "]",
-                       "at least " + std::to_string(kMinBlockNodes) + " nodes per block on axis " +
+                       "at least " + std::to_string(min_nodes) + " nodes per block on axis " +
                            std::string(1, "xyz"[a]) + " (" + std::to_string(cells[a]) + " nodes)");
 }
 
-std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells) {
+std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells,
+                                                 int layers) {
   std::vector<std::array<int, 3>> found;
   for (int pz = ranks; pz >= 1; --pz) {
     if (ranks % pz) continue;
@@ -70,7 +72,8 @@ std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int
       if ((ranks / pz) % py) continue;
       const std::array<int, 3> p = {ranks / pz / py, py, pz};
       bool fits = true;
-      for (int a = 0; a < 3; ++a) fits = fits && (p[a] == 1 || cells[a] / p[a] >= kMinBlockNodes);
+      for (int a = 0; a < 3; ++a)
+        fits = fits && (p[a] == 1 || cells[a] / p[a] >= min_block_nodes(layers));
       if (fits) found.push_back(p);
     }
   }
@@ -78,10 +81,12 @@ std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int
 }
 
 std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
-                                 const std::array<bool, 3>& periodic, const std::string& key) {
+                                 const std::array<bool, 3>& periodic, const std::string& key,
+                                 int layers) {
   std::array<int, 3> best = {0, 0, 0};
   double best_surface = std::numeric_limits<double>::infinity();
-  for (const std::array<int, 3>& p : block_candidates(ranks, cells)) {  // ties: the first wins
+  for (const std::array<int, 3>& p :
+       block_candidates(ranks, cells, layers)) {  // ties: the first wins
     const double s = halo_surface(p, cells, periodic);
     if (s < best_surface) {
       best_surface = s;
@@ -91,14 +96,15 @@ std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
   if (best[0] == 0)
     throw InputError(key, std::to_string(ranks),
                      "a rank count whose blocks of the " + triple(cells) +
-                         " lattice are each at least " + std::to_string(kMinBlockNodes) +
+                         " lattice are each at least " + std::to_string(min_block_nodes(layers)) +
                          " nodes wide on every split axis");
   return best;
 }
 
 BlockLayout make_block_layout(const std::array<int, 3>& cells, const std::array<bool, 3>& periodic,
-                              const std::array<int, 3>& blocks, int rank) {
+                              const std::array<int, 3>& blocks, int rank, int layers) {
   BlockLayout l;
+  l.layers = layers;
   l.cells = cells;
   l.blocks = blocks;
   l.rank = rank;
@@ -114,11 +120,11 @@ BlockLayout make_block_layout(const std::array<int, 3>& cells, const std::array<
       return c[0] + blocks[0] * (c[1] + blocks[1] * c[2]);
     };
     if (b > 0 || periodic[a]) {
-      l.halo_lo[a] = kHaloLayers;
+      l.halo_lo[a] = layers;
       l.rank_lo[a] = rank_at((b + p - 1) % p);
     }
     if (b < p - 1 || periodic[a]) {
-      l.halo_hi[a] = kHaloLayers;
+      l.halo_hi[a] = layers;
       l.rank_hi[a] = rank_at((b + 1) % p);
     }
   }

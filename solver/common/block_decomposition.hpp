@@ -14,6 +14,11 @@
 namespace rwmi {
 
 inline constexpr int kHaloLayers = 2;
+// With moving bodies in the fluid the halos are three layers deep and refreshed before every
+// step (distribution.hpp): the moving-boundary refill after a step reads the neighbours of an
+// uncovered node, so the inner halo layer must be exact after every step, and the interpolated
+// bounce-back of its links reads the post-collision state one layer further out.
+inline constexpr int kCoupledHaloLayers = 3;
 
 struct BlockLayout {
   std::array<int, 3> cells = {1, 1, 1};   // the whole lattice
@@ -25,6 +30,7 @@ struct BlockLayout {
   // The ranks across each side (-1: a domain face, no neighbour); may be this rank itself.
   std::array<int, 3> rank_lo = {-1, -1, -1}, rank_hi = {-1, -1, -1};
   int rank = 0;
+  int layers = kHaloLayers;  // halo layers on a shared side
 
   // The block with its halos: nodes per axis, and the global index of its node 0 (negative or
   // beyond the lattice across a periodic seam).
@@ -47,13 +53,19 @@ struct BlockLayout {
 // block at least kMinBlockNodes nodes wide on a split axis, the one with the smallest halo
 // surface (the nodes exchanged per step); ties prefer splitting z, then y, then x (rows along x
 // stay whole, as in the serial kernel). Throws InputError (key `key`) when none exists.
+// A block must be at least twice its halo wide (min_block_nodes(layers)).
 inline constexpr int kMinBlockNodes = 2 * kHaloLayers;
+constexpr int min_block_nodes(int layers) {
+  return 2 * layers;
+}
 std::array<int, 3> choose_blocks(int ranks, const std::array<int, 3>& cells,
                                  const std::array<bool, 3>& periodic,
-                                 const std::string& key = "numerics.ranks");
-// Every P_x P_y P_z = ranks with at least kMinBlockNodes nodes per block on each split axis, z
-// given the largest share first (the order choose_blocks breaks ties in).
-std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells);
+                                 const std::string& key = "numerics.ranks",
+                                 int layers = kHaloLayers);
+// Every P_x P_y P_z = ranks with at least min_block_nodes(layers) nodes per block on each split
+// axis, z given the largest share first (the order choose_blocks breaks ties in).
+std::vector<std::array<int, 3>> block_candidates(int ranks, const std::array<int, 3>& cells,
+                                                 int layers = kHaloLayers);
 // The nodes of one halo layer, summed over the cuts (a periodic seam of a split axis counts)
 // and both directions.
 double halo_surface(const std::array<int, 3>& blocks, const std::array<int, 3>& cells,
@@ -62,10 +74,10 @@ double halo_surface(const std::array<int, 3>& blocks, const std::array<int, 3>& 
 int block_start(int b, int cells, int blocks);
 // Checks a given P (scene key numerics.blocks) against `ranks` and the lattice.
 void validate_blocks(const std::array<int, 3>& blocks, int ranks, const std::array<int, 3>& cells,
-                     const std::string& key = "numerics.blocks");
+                     const std::string& key = "numerics.blocks", int layers = kHaloLayers);
 
 BlockLayout make_block_layout(const std::array<int, 3>& cells, const std::array<bool, 3>& periodic,
-                              const std::array<int, 3>& blocks, int rank);
+                              const std::array<int, 3>& blocks, int rank, int layers = kHaloLayers);
 
 // The block of axis `axis` holding global node i (0 <= i < cells[axis]).
 int block_of(int i, int cells, int blocks);

@@ -40,6 +40,8 @@ class Communicator {
   virtual std::vector<Bytes> gather(const Bytes& mine, int root) = 0;
   // Each value replaced by its sum over the ranks (in rank order) / its maximum, on every rank.
   virtual void sum(double* values, int count) = 0;
+  // Integers: an exact sum, the same in any order.
+  virtual void sum(std::int64_t* values, int count) = 0;
   virtual void max(double* values, int count) = 0;
   virtual void barrier() = 0;
   // Ends every rank's process with `code` (a failure on one rank must not leave the others
@@ -65,6 +67,7 @@ class SerialCommunicator final : public Communicator {
   std::vector<Bytes> exchange(const std::vector<Bytes>& to) override { return to; }
   std::vector<Bytes> gather(const Bytes& mine, int) override { return {mine}; }
   void sum(double*, int) override {}
+  void sum(std::int64_t*, int) override {}
   void max(double*, int) override {}
   void barrier() override {}
   [[noreturn]] void abort(int code) override;

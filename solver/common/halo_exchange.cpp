@@ -51,6 +51,7 @@ int HaloExchange::filled_layer(int axis, int side, int layers) const {
 }
 
 void HaloExchange::exchange(const SoaField& field, int layers) {
+  if (layers <= 0) layers = layout_.layers;
   bytes_sent_ = 0;
   for (int a = 0; a < 3; ++a) {
     if (!layout_.split(a)) continue;
@@ -118,6 +119,7 @@ bool HaloExchange::overlappable() const {
 }
 
 void HaloExchange::start(const SoaField& field, int layers) {
+  if (layers <= 0) layers = layout_.layers;
   bytes_sent_ = 0;
   int a = 0;
   while (!layout_.split(a)) ++a;

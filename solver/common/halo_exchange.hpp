@@ -24,14 +24,15 @@ struct SoaField {
 class HaloExchange {
  public:
   HaloExchange(Communicator& comm, const BlockLayout& layout) : comm_(comm), layout_(layout) {}
-  // Fills the halo layers (up to `layers` <= kHaloLayers deep) of `field` from the neighbours.
-  void exchange(const SoaField& field, int layers = kHaloLayers);
+  // Fills the halo layers (up to `layers` <= BlockLayout::layers deep; 0: all of them) of
+  // `field` from the neighbours.
+  void exchange(const SoaField& field, int layers = 0);
   // The same in two halves, so that work that does not read the halo runs in between: start
   // packs what this rank sends (its interior layers as they are now) and posts the messages;
   // finish waits for them and fills the halo. Only for a block split along exactly one axis
   // (overlappable()): with several, a later axis's slabs carry the earlier one's halo.
   bool overlappable() const;
-  void start(const SoaField& field, int layers = kHaloLayers);
+  void start(const SoaField& field, int layers = 0);
   void finish(const SoaField& field);
   void progress() { comm_.progress_posted(); }
   // The reverse: what was deposited in the inner halo layer (a cloud-in-cell binning reaches

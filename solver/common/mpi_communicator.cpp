@@ -149,6 +149,11 @@ class MpiCommunicator final : public Communicator {
     }
   }
 
+  void sum(std::int64_t* values, int count) override {
+    check(MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD),
+          "MPI_Allreduce");
+  }
+
   void max(double* values, int count) override {
     check(MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
           "MPI_Allreduce");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "solver/common/parallel.hpp"
 #include "solver/common/timer.hpp"
@@ -87,6 +88,9 @@ FluidParticleCoupling::FluidParticleCoupling(const std::vector<Metaball>& shapes
                                              const FluidParticleParams& params)
     : shapes_(shapes), fluid_(fluid), params_(params), cells_(fluid.config().cells) {
   for (int a = 0; a < 3; ++a) periodic_[a] = fluid.config().periodic(a);
+  windowed_ = params.window.whole_cells[0] > 0;
+  whole_cells_ = windowed_ ? params.window.whole_cells : cells_;
+  whole_periodic_ = windowed_ ? params.window.whole_periodic : periodic_;
   dx_ = fluid.config().units.dx;
   to_lattice_velocity_ = fluid.config().units.dt / dx_;
   owner_.assign(static_cast<std::size_t>(fluid.node_count()), -1);
@@ -161,13 +165,30 @@ void FluidParticleCoupling::update(const BodyKinematics& now) {
   lap(stats_.reset_s);
   hand_over_links();
   lap(stats_.handoff_s);
-  stats_.covered = covered_.size();
-  stats_.uncovered = uncovered_.size();
-  for (std::size_t b = 0; b < now.size(); ++b) {
-    stats_.links += links()[b].links.size();
-    stats_.solid_nodes += solid_of_[b].size();
-  }
+  count_owned();
   last_.assign(1, now);
+}
+
+// The counts of the nodes and links this lattice owns (a window's halo belongs to its owner).
+void FluidParticleCoupling::count_owned() {
+  if (!windowed_) {
+    stats_.covered = covered_.size();
+    stats_.uncovered = uncovered_.size();
+    for (std::size_t b = 0; b < solid_of_.size(); ++b) {
+      stats_.links += links()[b].links.size();
+      stats_.solid_nodes += solid_of_[b].size();
+    }
+    return;
+  }
+  auto owned_node = [this](const Transition& t) { return owned(t.node); };
+  stats_.covered =
+      static_cast<std::uint64_t>(std::count_if(covered_.begin(), covered_.end(), owned_node));
+  stats_.uncovered =
+      static_cast<std::uint64_t>(std::count_if(uncovered_.begin(), uncovered_.end(), owned_node));
+  for (std::size_t b = 0; b < solid_of_.size(); ++b) {
+    for (const lbm::BoundaryLink& l : links()[b].links) stats_.links += l.counted ? 1 : 0;
+    for (const index_t n : solid_of_[b]) stats_.solid_nodes += owned(n) ? 1 : 0;
+  }
 }
 
 // Step 1: the boxes of the bodies that move (all of them the first time) are classified in
@@ -282,6 +303,7 @@ void FluidParticleCoupling::refill_uncovered(const BodyKinematics& now) {
   for (std::size_t u = 0; u < uncovered_.size(); ++u) {
     const index_t n = uncovered_[u].node;
     const std::size_t b = static_cast<std::size_t>(uncovered_[u].body);
+    const bool mine = owned(n);  // counted (a halo node is refilled for the next step only)
     double rho_sum = 0.0;
     int count = 0;
     for (int i = 1; i < lbm::kQ; ++i) {
@@ -307,18 +329,20 @@ void FluidParticleCoupling::refill_uncovered(const BodyKinematics& now) {
         filled[u][i] = fluid_.population(i, n);
       } else if (streamed_from_fluid(o)) {
         filled[u][i] = fluid_.population(o, n) + 6.0 * lbm::kW[i] * rho * ev;
-        ++stats_.refill_bounce;
+        stats_.refill_bounce += mine ? 1 : 0;
       } else {
         filled[u][i] = lbm::kW[i] + lbm::equilibrium_shifted<double>(i, rho, v.x(), v.y(), v.z());
-        ++stats_.refill_equilibrium;
+        stats_.refill_equilibrium += mine ? 1 : 0;
       }
     }
   }
-  for (std::size_t u = 0; u < uncovered_.size(); ++u)
+  for (std::size_t u = 0; u < uncovered_.size(); ++u) {
+    const bool mine = owned(uncovered_[u].node);
     for (int i = 0; i < lbm::kQ; ++i) {
       fluid_.set_population(i, uncovered_[u].node, filled[u][i]);
-      stats_.mass_refilled += filled[u][i];
+      if (mine) stats_.mass_refilled += filled[u][i];
     }
+  }
 }
 
 // Step 4: the newly covered nodes (all solid nodes the first time) take the equilibrium of their
@@ -334,7 +358,7 @@ void FluidParticleCoupling::reset_solid_boundary(const BodyKinematics& now, bool
     double rho = 1.0;
     Vec3 vel;
     fluid_.moments(t.node, rho, vel);
-    stats_.mass_covered += rho;
+    if (owned(t.node)) stats_.mass_covered += rho;
     if (owner_[t.node] != -1) nodes.push_back(t.node);
   }
   std::sort(nodes.begin(), nodes.end());
@@ -374,7 +398,16 @@ std::uint64_t FluidParticleCoupling::mismatches(const BodyKinematics& now) const
 }
 
 double FluidParticleCoupling::fluid_mass() const {
-  return fluid_.mass_where_unowned(owner_);
+  return fluid_mass_parts().value();
+}
+
+lbm::FluidMass FluidParticleCoupling::fluid_mass_parts() const {
+  if (!windowed_) return fluid_.mass_where_unowned(owner_);
+  // The halo marked as not this lattice's fluid (any id >= 0 is skipped): its owner counts it.
+  std::vector<std::int32_t> counted = owner_;
+  for (index_t n = 0; n < static_cast<index_t>(counted.size()); ++n)
+    if (!owned(n)) counted[n] = std::numeric_limits<std::int32_t>::max();
+  return fluid_.mass_where_unowned(counted);
 }
 
 }  // namespace rwmi::coupling

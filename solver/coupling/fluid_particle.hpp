@@ -26,8 +26,8 @@
 //      populations never reach the fluid -- every population from them is replaced by a link
 //      -- this keeps them bounded for the unmasked kernel).
 // After each lattice step, forces() gives each body's hydrodynamic force and torque from the
-// Galilean-invariant momentum exchange (Wen et al. 2014) over its links, summed in link order
-// per thread chunk then in chunk order (deterministic for a given thread count).
+// Galilean-invariant momentum exchange (Wen et al. 2014) over its links, summed exactly
+// (ExactSum: the same bits for any thread count, link order or split over ranks).
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -42,6 +42,18 @@
 
 namespace rwmi::coupling {
 
+// The lattice as a window of a larger one: a distributed run's block with its halos
+// (solver/scene/distribution.hpp). The window's nodes are mapped and linked exactly as the same
+// nodes of the whole lattice (positions from their global indices, periodic images of the whole
+// domain); the nodes of the halo are mapped too, but their links' momentum and their counts
+// belong to the rank that owns them.
+struct LatticeWindow {
+  std::array<int, 3> first = {0, 0, 0};        // global index of the window's node 0 per axis
+  std::array<int, 3> whole_cells = {0, 0, 0};  // the whole lattice (0: the window is the whole)
+  std::array<bool, 3> whole_periodic = {false, false, false};
+  std::array<int, 3> halo_lo = {0, 0, 0}, halo_hi = {0, 0, 0};  // halo layers per side
+};
+
 struct FluidParticleParams {
   BounceBack rule = BounceBack::kLinear;  // the validated default (docs/fluid_particle.md)
   double surface_value = 1.0;             // c0: the metaball surface f = c0 the fluid sees
@@ -51,6 +63,7 @@ struct FluidParticleParams {
   // neighbours being visited again (false: every node is visited, the reference the tests
   // compare with; the links are the same bit for bit).
   bool incremental_links = true;
+  LatticeWindow window;  // the default: the lattice is the whole
 };
 
 // The bodies at one instant (SI, world frame), one entry per body.
@@ -110,7 +123,7 @@ class FluidParticleCoupling {
   void update(const BodyKinematics& now);
 
   // After a lattice step: hydrodynamic force [N] and torque about the centre of mass [N m] of
-  // each body, world frame.
+  // each body, world frame (of a window: from the links of its own nodes).
   void forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
 
   // Body id of each node (-1: fluid), on the lattice's node order.
@@ -124,8 +137,11 @@ class FluidParticleCoupling {
   // Nodes whose owner disagrees with "f >= c0 for some body" at the node centre at `now`
   // (a full scan; for tests).
   std::uint64_t mismatches(const BodyKinematics& now) const;
-  // Total mass of the fluid nodes, lattice units (a full scan; for output steps).
+  // Total mass of the fluid nodes, lattice units (a full scan; for output steps); of a window,
+  // its own nodes'.
   double fluid_mass() const;
+  // The same as its exact parts, to be added over the ranks of a distributed run.
+  lbm::FluidMass fluid_mass_parts() const;
 
   // Checkpoints (fluid_particle_checkpoint.cpp): the solid map, each body's solid nodes, the
   // kinematics and counts of the last update; the links themselves (with the q that warm-starts
@@ -163,6 +179,10 @@ class FluidParticleCoupling {
   Vec3 node_position(index_t n) const;                   // its centre, world frame [m]
   Vec3 node_position(const std::array<int, 3>& c) const;
   Vec3 nearest_image(const Vec3& x, const Vec3& to) const;
+  // The window's index on axis a of global node g (unwrapped near a body), -1 outside it.
+  int window_index(int a, int g) const;
+  // Whether node n is the window's own (not in a halo).
+  bool owned(index_t n) const;
   // Body b's bounding-sphere centre (world frame) in the kinematics k.
   Vec3 bounding_centre(std::size_t b, const BodyKinematics& k) const;
   void apply_classification(std::size_t b, const std::vector<NodeTest>& tests,
@@ -195,6 +215,7 @@ class FluidParticleCoupling {
   void classify_moving(const BodyKinematics& now, bool first);
   void rebuild_links(const BodyKinematics& now, bool first);
   void hand_over_links();
+  void count_owned();
   bool near_a_change(std::size_t b, const BodyKinematics& now) const;
   void refill_uncovered(const BodyKinematics& now);
   void reset_solid_boundary(const BodyKinematics& now, bool all);
@@ -203,8 +224,13 @@ class FluidParticleCoupling {
   const std::vector<Metaball>& shapes_;
   lbm::LbmSolver& fluid_;
   FluidParticleParams params_;
-  std::array<int, 3> cells_;
-  std::array<bool, 3> periodic_;
+  std::array<int, 3> cells_;      // the lattice's (the window's) nodes per axis
+  std::array<bool, 3> periodic_;  // its periodic axes (a split axis is not: block faces)
+  // The whole lattice (params_.window): its nodes and periodic axes, and whether this lattice
+  // is a window of it with halos.
+  std::array<int, 3> whole_cells_;
+  std::array<bool, 3> whole_periodic_;
+  bool windowed_ = false;
   double dx_ = 1.0, to_lattice_velocity_ = 1.0;
   std::vector<BodyBounds> bounds_;  // per shape
   std::vector<std::int32_t> owner_;

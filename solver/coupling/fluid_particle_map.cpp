@@ -49,8 +49,30 @@ std::array<int, 3> FluidParticleCoupling::node_coordinates(index_t n) const {
           static_cast<int>(row / cells_[1])};
 }
 
+// The centre of the node at window coordinates c: its global index, on the whole lattice's
+// torus (the same bits as the whole lattice's node).
 Vec3 FluidParticleCoupling::node_position(const std::array<int, 3>& c) const {
-  return params_.origin + dx_ * Vec3(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
+  std::array<int, 3> g;
+  for (int a = 0; a < 3; ++a) {
+    g[a] = c[a] + params_.window.first[a];
+    if (whole_periodic_[a]) g[a] = wrap_index(g[a], whole_cells_[a]);
+  }
+  return params_.origin + dx_ * Vec3(g[0] + 0.5, g[1] + 0.5, g[2] + 0.5);
+}
+
+int FluidParticleCoupling::window_index(int a, int g) const {
+  int c = g - params_.window.first[a];
+  if (whole_periodic_[a]) c = wrap_index(c, whole_cells_[a]);
+  return c >= 0 && c < cells_[a] ? c : -1;
+}
+
+bool FluidParticleCoupling::owned(index_t n) const {
+  if (!windowed_) return true;
+  const std::array<int, 3> c = node_coordinates(n);
+  const LatticeWindow& w = params_.window;
+  for (int a = 0; a < 3; ++a)
+    if (c[a] < w.halo_lo[a] || c[a] >= cells_[a] - w.halo_hi[a]) return false;
+  return true;
 }
 
 Vec3 FluidParticleCoupling::node_position(index_t n) const {
@@ -60,8 +82,8 @@ Vec3 FluidParticleCoupling::node_position(index_t n) const {
 Vec3 FluidParticleCoupling::nearest_image(const Vec3& x, const Vec3& to) const {
   Vec3 y = x;
   for (int a = 0; a < 3; ++a) {
-    if (!periodic_[a]) continue;
-    const double length = cells_[a] * dx_;
+    if (!whole_periodic_[a]) continue;
+    const double length = whole_cells_[a] * dx_;
     y[a] -= length * std::round((y[a] - to[a]) / length);
   }
   return y;
@@ -112,14 +134,24 @@ std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinem
   }
   std::pair<int, int> range[3];
   for (int a = 0; a < 3; ++a)
-    range[a] = node_range(lo[a] - bb.outer, hi[a] + bb.outer, params_.origin[a], dx_, cells_[a],
-                          periodic_[a]);
+    range[a] = node_range(lo[a] - bb.outer, hi[a] + bb.outer, params_.origin[a], dx_,
+                          whole_cells_[a], whole_periodic_[a]);
   out.clear();
+  // A window (a distributed run's block) holds part of the box, or none of it: the box's y and
+  // z indices that are in the window, and none when an axis has none (a body elsewhere costs a
+  // few index tests).
+  std::array<std::vector<int>, 3> inside;
+  for (int a = 1; a < 3; ++a) {
+    for (int g = range[a].first; g <= range[a].second; ++g)
+      if (window_index(a, g) >= 0) inside[a].push_back(g);
+    if (inside[a].empty()) return 0;
+  }
   std::uint64_t evaluations = 0;
   const index_t nx = cells_[0], ny = cells_[1];
   const double r2 = bb.outer * bb.outer;
-  for (int k = range[2].first; k <= range[2].second; ++k)
-    for (int j = range[1].first; j <= range[1].second; ++j) {
+  for (const int k : inside[2])
+    for (const int j : inside[1]) {
+      const int jw = window_index(1, j), kw = window_index(2, k);
       const double y = params_.origin.y() + dx_ * (j + 0.5),
                    z = params_.origin.z() + dx_ * (k + 0.5);
       // The hull of the spheres' chords along this row, in node indices.
@@ -136,13 +168,15 @@ std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinem
                                    range[0].first, range[0].second + 1);
       const int i1 = bounded_index(std::ceil((x1 - params_.origin.x()) / dx_ - 0.5),
                                    range[0].first - 1, range[0].second);
-      const index_t row = nx * (wrap_index(j, cells_[1]) + ny * wrap_index(k, cells_[2]));
+      const index_t row = nx * (jw + ny * static_cast<index_t>(kw));
       for (int i = i0; i <= i1; ++i) {
+        const int iw = window_index(0, i);
+        if (iw < 0) continue;
         const Vec3 x = params_.origin + dx_ * Vec3(i + 0.5, j + 0.5, k + 0.5);
         // The radii first in the world frame (no rotation); covers() decides the shell.
         const double r = (x - spheres[0]).norm();
         const bool inside = r < bb.inner || (r <= bb.outer && covers(b, now, x, &evaluations));
-        out.push_back({wrap_index(i, cells_[0]) + row, inside});
+        out.push_back({iw + row, inside});
       }
     }
   return evaluations;
@@ -208,7 +242,7 @@ std::vector<char> FluidParticleCoupling::tested_apart(const std::vector<std::siz
     longest = std::max(longest, reach[m]);
   }
   for (int a = 0; a < 3; ++a)
-    if (periodic_[a] && cells_[a] * dx_ <= 4.0 * longest) return apart;
+    if (whole_periodic_[a] && whole_cells_[a] * dx_ <= 4.0 * longest) return apart;
   std::fill(apart.begin(), apart.end(), 1);
   for (std::size_t m = 0; m < moving.size(); ++m)
     for (std::size_t k = m + 1; k < moving.size(); ++k)
@@ -416,6 +450,7 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
       const Vec3 xw = xs - (1.0 - l.q) * dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]);
       l.wall_velocity = to_lattice_velocity_ * now.point_velocity(b, xw);
       l.arm = (xw - now.centre[b]) / dx_;
+      l.counted = owned(l.node);  // a halo node's momentum is its owner's
       // Checked and completed by the lattice now, while the record is in cache.
       if (!kept && !fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
       links.push_back(l);

@@ -52,6 +52,9 @@ struct BoundaryLink {  // fields ordered to pack (112 bytes): millions are built
   LinkRule rule = LinkRule::kInterpolated;
   bool second_node = true;  // whether node - e_dir may serve as the second fluid node (the
                             // coupling clears it where that node is inside a body)
+  // Whether its momentum counts towards its group's force and torque (false: the fluid node is
+  // in a distributed block's halo; the rank that owns the node counts it).
+  bool counted = true;
 };
 static_assert(sizeof(BoundaryLink) <= 112, "BoundaryLink grew: it is built per link per step");
 

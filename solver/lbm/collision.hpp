@@ -93,10 +93,16 @@ template <class T>
 template <Collision kOp, class T>
 [[gnu::always_inline]] inline void smagorinsky_rates(const Stress<T>& s, T inv_rho,
                                                      const CollisionParams<T>& p, T& wp, T& wm) {
+  // Sums of two products written as explicit fused multiply-adds: left to the compiler, a * b +
+  // c * d is contracted as fma(a, b, c d) in one loop and fma(c, d, a b) in another (the
+  // kernels' vector and remainder loops), and a node would round differently depending on where
+  // it falls in its row -- in a distributed block split along x, rows of another length
+  // (docs/distributed.md, "Rounding alike everywhere in a row").
+  const T off_diagonal = std::fma(s.xy, s.xy, std::fma(s.xz, s.xz, s.yz * s.yz));
   const T q2 =
-      s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + T(2) * (s.xy * s.xy + s.xz * s.xz + s.yz * s.yz);
-  const T tau_eff =
-      T(0.5) * (p.tau + std::sqrt(p.tau * p.tau + p.smagorinsky_factor * std::sqrt(q2) * inv_rho));
+      std::fma(s.xx, s.xx, std::fma(s.yy, s.yy, std::fma(s.zz, s.zz, T(2) * off_diagonal)));
+  const T eddy = p.smagorinsky_factor * std::sqrt(q2) * inv_rho;
+  const T tau_eff = T(0.5) * (p.tau + std::sqrt(std::fma(p.tau, p.tau, eddy)));
   wp = T(1) / tau_eff;
   if constexpr (kOp == Collision::kTrt)
     wm = T(1) / (p.trt_magic / (tau_eff - T(0.5)) + T(0.5));

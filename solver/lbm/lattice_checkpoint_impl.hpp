@@ -18,7 +18,9 @@ inline void put_link(StateWriter& out, const BoundaryLink& b) {
   out.put(b.q);
   out.put(b.wall_velocity);
   out.put(static_cast<std::uint8_t>(b.rule));
-  out.put<std::uint8_t>(b.second_node ? 1 : 0);
+  // Bit 0: second_node; bit 1: not counted (a halo node's link), so that older checkpoints
+  // (0 or 1) read as counted.
+  out.put<std::uint8_t>(static_cast<std::uint8_t>((b.second_node ? 1 : 0) | (b.counted ? 0 : 2)));
   out.put(b.wall_density);
   out.put(b.arm);
   out.put<std::int64_t>(b.partner);
@@ -35,7 +37,9 @@ inline BoundaryLink get_link(StateReader& in) {
   b.q = in.get<double>();
   b.wall_velocity = in.get_vec3();
   b.rule = static_cast<LinkRule>(in.get<std::uint8_t>());
-  b.second_node = in.get<std::uint8_t>() != 0;
+  const std::uint8_t flags = in.get<std::uint8_t>();
+  b.second_node = (flags & 1) != 0;
+  b.counted = (flags & 2) == 0;
   b.wall_density = in.get<double>();
   b.arm = in.get_vec3();
   b.partner = in.get<std::int64_t>();
@@ -90,6 +94,7 @@ void LatticeSolver<T>::restore_state(StateReader& in) {
   if (reads_moments) index_moment_nodes();
   group_momentum_.assign(groups, Vec3::Zero());
   group_torque_.assign(groups, Vec3::Zero());
+  particle_exact_.assign(groups, {});
   state_changed();
 }
 

@@ -66,8 +66,9 @@ bool LatticeSolver<T>::writes_in_gather(const L& k) const {
 }
 
 // Gather (every rule reads post-collision values only, so all reads precede all writes), then
-// scatter, then the momentum per group: summed per chunk in link order, then over the chunks
-// in order (deterministic for a given thread count).
+// scatter, then the momentum per group: the faces' and the solid flags' summed per chunk in
+// link order, then over the chunks in order (deterministic for a given thread count); the
+// particles' force and torque exactly (ExactSum: the same bits for any thread count).
 template <class T>
 void LatticeSolver<T>::apply_links(View view) {
   const index_t count = particle_offset_.back();
@@ -75,8 +76,10 @@ void LatticeSolver<T>::apply_links(View view) {
   link_slots_.resize(count);
   reset_values_.resize(count);
   reset_slots_.resize(count);
-  // Per chunk: the momentum of every group, then the torque of every particle group.
-  const int groups = detail::kFirstParticleGroup + 2 * static_cast<int>(particle_links_.size());
+  // Per chunk: the momentum of every fixed group, and the exact force and torque of every
+  // particle group.
+  const int groups = detail::kFirstParticleGroup;
+  const std::size_t particle_sums = 6 * particle_links_.size();
   std::mutex partial_lock;
   std::vector<GroupSums> partials;
   if (!moment_nodes_.empty()) {
@@ -88,7 +91,8 @@ void LatticeSolver<T>::apply_links(View view) {
       compute_node_moments<View::kReference>();
   }
   detail::chunks(count, count < detail::kSerialLinks, [&](index_t l0, index_t l1) {
-    std::vector<Vec3> sum(groups, Vec3::Zero());
+    GroupSums sum{l0, std::vector<Vec3>(groups, Vec3::Zero()),
+                  std::vector<ExactSum>(particle_sums)};
     switch (view) {  // compiled once per view (the view picks the slots read)
       case View::kAaEven:
         gather_links<View::kAaEven>(l0, l1, sum);
@@ -100,7 +104,7 @@ void LatticeSolver<T>::apply_links(View view) {
         gather_links<View::kReference>(l0, l1, sum);
     }
     const std::lock_guard<std::mutex> hold(partial_lock);
-    partials.emplace_back(l0, std::move(sum));
+    partials.push_back(std::move(sum));
   });
   if (view == View::kReference) {
     scatter_links();
@@ -156,7 +160,7 @@ void LatticeSolver<T>::apply_plain_links(bool even) {
 // Incoming value and slot of links [l0, l1) of the flat order, and their momentum exchange.
 template <class T>
 template <typename LatticeSolver<T>::View v>
-void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum) {
+void LatticeSolver<T>::gather_links(index_t l0, index_t l1, GroupSums& sum) {
   const index_t fixed = static_cast<index_t>(fixed_links_.size());
   for (index_t l = l0; l < std::min(l1, fixed); ++l)
     gather_link<v>(fixed_links_[l], l, fixed_links_[l].group, sum);
@@ -198,7 +202,7 @@ void LatticeSolver<T>::gather_links(index_t l0, index_t l1, std::vector<Vec3>& s
 // of both populations (boundary_links.hpp) and with their torque arm x dp.
 template <class T>
 template <typename LatticeSolver<T>::View v, class L>
-void LatticeSolver<T>::gather_link(const L& k, index_t l, int group, std::vector<Vec3>& sum) {
+void LatticeSolver<T>::gather_link(const L& k, index_t l, int group, GroupSums& sum) {
   constexpr bool particle = std::is_same_v<L, BoundaryLink>;
   const int d = k.dir, o = kOpp[d];
   // f_d^*(x) and the incoming slot without index arithmetic: x + e_d is the stored partner.
@@ -230,10 +234,16 @@ void LatticeSolver<T>::gather_link(const L& k, index_t l, int group, std::vector
   for (int a = 0; a < 3; ++a)
     dp[a] = (kE[d][a] - double(k.wall_velocity[a])) * f_out +
             (kE[d][a] + double(k.wall_velocity[a])) * f_in;
-  sum[group] += dp;
   if constexpr (particle) {
-    const int torque = group + static_cast<int>(particle_links_.size());
-    sum[torque] += Vec3(double(k.arm[0]), double(k.arm[1]), double(k.arm[2])).cross(dp);
+    if (!k.counted) return;
+    const Vec3 torque = Vec3(double(k.arm[0]), double(k.arm[1]), double(k.arm[2])).cross(dp);
+    ExactSum* s = &sum.particle[6 * static_cast<std::size_t>(group - detail::kFirstParticleGroup)];
+    for (int a = 0; a < 3; ++a) {
+      s[a].add(dp[a]);
+      s[3 + a].add(torque[a]);
+    }
+  } else {
+    sum.group[group] += dp;
   }
 }
 
@@ -378,20 +388,14 @@ void LatticeSolver<T>::add_momentum(std::vector<GroupSums>& partials) {
   std::sort(partials.begin(), partials.end(),
             [](const auto& x, const auto& y) { return x.first < y.first; });
   for (auto& m : wall_momentum_) m.setZero();
-  for (auto& m : group_momentum_) m.setZero();
-  for (auto& m : group_torque_) m.setZero();
-  const int torque0 = detail::kFirstParticleGroup + static_cast<int>(particle_links_.size());
-  for (const auto& part : partials)
-    for (std::size_t g = 0; g < part.second.size(); ++g) {
-      const int gi = static_cast<int>(g);
-      if (gi < detail::kFirstParticleGroup)
-        wall_momentum_[g] += part.second[g];
-      else if (gi < torque0)
-        group_momentum_[gi - detail::kFirstParticleGroup] += part.second[g];
-      else
-        group_torque_[gi - torque0] += part.second[g];
-    }
+  particle_exact_.assign(particle_links_.size(), {});
+  for (const auto& part : partials) {
+    for (int g = 0; g < detail::kFirstParticleGroup; ++g) wall_momentum_[g] += part.group[g];
+    for (std::size_t p = 0; p < particle_exact_.size(); ++p)
+      for (int c = 0; c < 6; ++c) particle_exact_[p][c].add(part.particle[6 * p + c]);
+  }
   for (int g = 0; g < detail::kFirstParticleGroup; ++g) wall_momentum_[g] += plain_momentum_[g];
+  particle_momentum_from_exact();
 }
 
 }  // namespace rwmi::lbm

@@ -240,6 +240,7 @@ void LatticeSolver<T>::finish_commit(bool reads_moments) {
   if (reads_moments) index_moment_nodes();
   group_momentum_.assign(groups, Vec3::Zero());
   group_torque_.assign(groups, Vec3::Zero());
+  particle_exact_.assign(groups, {});
 }
 
 template <class T>

@@ -51,7 +51,7 @@ class LatticeSolver final : public LbmSolver {
   void set_population(int i, index_t n, double f) override;
   void compute_moments(std::vector<double>& rho,
                        std::array<std::vector<double>, 3>& u) const override;
-  double mass_where_unowned(const std::vector<std::int32_t>& owner) const override;
+  FluidMass mass_where_unowned(const std::vector<std::int32_t>& owner) const override;
   void set_equilibria(const std::vector<index_t>& nodes, const std::vector<Vec3>& u) override;
   void save_state(StateWriter& out) const override;  // lattice_checkpoint_impl.hpp
   void restore_state(StateReader& in) override;
@@ -73,8 +73,14 @@ class LatticeSolver final : public LbmSolver {
   };
   // Where post-collision and incoming populations live right after the kernel just run.
   enum class View { kAaEven, kAaOdd, kReference };
-  // Momentum per link group summed over one chunk of links, keyed by its first link.
-  using GroupSums = std::pair<index_t, std::vector<Vec3>>;
+  // Momentum per link group summed over one chunk of links, keyed by its first link: the
+  // domain faces' and solid flags' groups in link order, the particles' force and torque exactly
+  // (order-independent, ExactSum: 6 per particle group).
+  struct GroupSums {
+    index_t first = 0;
+    std::vector<Vec3> group;
+    std::vector<ExactSum> particle;
+  };
   // Runs of rows [r0, r1) (rows j + N_y k) a kernel is limited to.
   using RowRuns = std::vector<std::pair<index_t, index_t>>;
   // The velocity output of a kernel (null pointers when the step does not write it).
@@ -116,9 +122,9 @@ class LatticeSolver final : public LbmSolver {
   void apply_links(View v);
   // Links [l0, l1) of the flat order: the fixed links, then each particle group in order.
   template <View v>
-  void gather_links(index_t l0, index_t l1, std::vector<Vec3>& sum);
+  void gather_links(index_t l0, index_t l1, GroupSums& sum);
   template <View v, class L>
-  void gather_link(const L& k, index_t l, int group, std::vector<Vec3>& sum);
+  void gather_link(const L& k, index_t l, int group, GroupSums& sum);
   template <View v, class L>
   T incoming(const L& k, T fd) const;
   template <View v>
@@ -147,12 +153,19 @@ class LatticeSolver final : public LbmSolver {
   int run_aa_even_overlapped(const VelocityOut& vel, const SoaField& populations);
   bool overlaps_exchange() const;
   void split_rows_for_overlap();
+  // An exchange after an even step (PopulationExchange::every_step): the exchange itself, with
+  // the slots of the outermost halo layers that the AA pattern uses across the block's torus
+  // kept as they are (wrapped_slots).
+  void exchange_after_even(const SoaField& populations);
+  const std::vector<index_t>& wrapped_slots();
   int run_aa_odd(const VelocityOut& vel);
   int run_reference(const VelocityOut& vel);
   void pull_stream();
 
   std::array<int, 3> n_;
-  index_t stride_ = 0;      // distance between population blocks (>= nodes_, padded)
+  std::vector<index_t> wrapped_slots_;  // exchange_after_even: the kept slots (built once)
+  std::vector<T> wrapped_values_;       // and their values across the exchange
+  index_t stride_ = 0;                  // distance between population blocks (>= nodes_, padded)
   bool has_solid_ = false;  // any solid flag set: the reference kernel masks the collision
   struct SolidRun {
     index_t row;    // j + N_y k

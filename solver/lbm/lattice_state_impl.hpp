@@ -3,6 +3,7 @@
 // time step. Included by lattice_solver_{float,double}.cpp only.
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <string>
 
 #include "solver/common/error.hpp"
@@ -146,22 +147,37 @@ void LatticeSolver<T>::compute_moments(std::vector<double>& rho,
   });
 }
 
+// Each node's deviation from the rest density is the sum of its stored populations (f_i - w_i;
+// the weights sum to 1), in a fixed order; the nodes' deviations add exactly (ExactSum), so the
+// mass is the same bits for any thread count and any split of the lattice over ranks.
 template <class T>
-double LatticeSolver<T>::mass_where_unowned(const std::vector<std::int32_t>& owner) const {
+FluidMass LatticeSolver<T>::mass_where_unowned(const std::vector<std::int32_t>& owner) const {
   using detail::wrap;
   const int nx = n_[0];
-  return parallel_sum<double>(static_cast<index_t>(n_[1]) * n_[2], [&](index_t row) {
-    index_t base[kQ];
-    int shift[kQ];
-    row_slots(row, base, shift);
-    double m = 0.0;
-    for (int x = 0; x < nx; ++x) {
-      if (owner[row * nx + x] >= 0) continue;
-      for (int i = 0; i < kQ; ++i)
-        m += static_cast<double>(a_[base[i] + wrap(x - shift[i], nx)]) + kW[i];
-    }
-    return m;
-  });
+  std::mutex lock;
+  FluidMass total;
+  for_each_chunk(
+      static_cast<index_t>(n_[1]) * n_[2],
+      [&](index_t r0, index_t r1) {
+        FluidMass part;
+        for (index_t row = r0; row < r1; ++row) {
+          index_t base[kQ];
+          int shift[kQ];
+          row_slots(row, base, shift);
+          for (int x = 0; x < nx; ++x) {
+            if (owner[row * nx + x] >= 0) continue;
+            double deviation = 0.0;
+            for (int i = 0; i < kQ; ++i)
+              deviation += static_cast<double>(a_[base[i] + wrap(x - shift[i], nx)]);
+            part.deviation.add(deviation);
+            ++part.nodes;
+          }
+        }
+        const std::lock_guard<std::mutex> hold(lock);
+        total.add(part);
+      },
+      1);
+  return total;
 }
 
 template <class T>
@@ -203,9 +219,11 @@ void LatticeSolver<T>::step() {
   // layers get the neighbours' nodes then, and the pair updates every interior node exactly
   // (the halo's own values go stale from the outside in: one layer per step).
   const SoaField populations{a_.data(), stride_, kQ, static_cast<int>(sizeof(T))};
-  const bool exchanged = exchange_.exchange && (steps_ & 1) == 0;
+  const bool exchanged = exchange_.exchange && (exchange_.every_step || (steps_ & 1) == 0);
   const bool overlapped = exchanged && overlaps_exchange();
-  if (exchanged && !overlapped) exchange_.exchange(populations);
+  const bool after_even = (steps_ & 1) == 1 && config_.streaming == Streaming::kFast;
+  if (exchanged && !overlapped && after_even) exchange_after_even(populations);
+  if (exchanged && !overlapped && !after_even) exchange_.exchange(populations);
   const VelocityOut vel = velocity_wanted() ? velocity_output() : VelocityOut{};
   int bad;
   if (overlapped) {
@@ -225,6 +243,40 @@ void LatticeSolver<T>::step() {
   ++steps_;
   state_changed();
   if (bad) raise_guard(bad_cell_);
+}
+
+// After an even AA step the populations are node-local (f_i^*(x) in a[opp i][x]) but for the
+// streams that leave the block across a face: they are stored on the block's torus, in the
+// outermost layer at the opposite side, the slots a[d][x] with e_d pointing into the block there.
+// A wall face's links store their incoming values in those slots (the stream of a node next to
+// the wall, wrapped); they belong to this rank and must survive the exchange. What the
+// neighbour would send for them is the halo node's stream out of the extended block, which no
+// node reads.
+template <class T>
+void LatticeSolver<T>::exchange_after_even(const SoaField& populations) {
+  const std::vector<index_t>& slots = wrapped_slots();
+  wrapped_values_.resize(slots.size());
+  for (std::size_t k = 0; k < slots.size(); ++k) wrapped_values_[k] = a_[slots[k]];
+  exchange_.exchange(populations);
+  for (std::size_t k = 0; k < slots.size(); ++k) a_[slots[k]] = wrapped_values_[k];
+}
+
+template <class T>
+const std::vector<index_t>& LatticeSolver<T>::wrapped_slots() {
+  if (!wrapped_slots_.empty()) return wrapped_slots_;
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      if ((side == 0 ? exchange_.halo_lo[a] : exchange_.halo_hi[a]) == 0) continue;
+      const int layer = side == 0 ? 0 : n_[a] - 1, inward = side == 0 ? 1 : -1;
+      for (index_t n = 0; n < nodes_; ++n) {
+        int c[3];
+        coordinates(n, c);
+        if (c[a] != layer) continue;
+        for (int d = 1; d < kQ; ++d)
+          if (kE[d][a] == inward) wrapped_slots_.push_back(d * stride_ + n);
+      }
+    }
+  return wrapped_slots_;
 }
 
 // The even step with the halo exchange in flight: the interior rows, then (the halo filled)
@@ -251,8 +303,9 @@ int LatticeSolver<T>::run_aa_even_overlapped(const VelocityOut& vel, const SoaFi
 
 template <class T>
 bool LatticeSolver<T>::overlaps_exchange() const {
-  return exchange_.start && exchange_.finish && config_.streaming == Streaming::kFast &&
-         !has_solid_ && exchange_.halo_lo[0] == 0 && exchange_.halo_hi[0] == 0;
+  return exchange_.start && exchange_.finish && !exchange_.every_step &&
+         config_.streaming == Streaming::kFast && !has_solid_ && exchange_.halo_lo[0] == 0 &&
+         exchange_.halo_hi[0] == 0;
 }
 
 // Rows (j + N_y k) of interior nodes and of halo nodes, as runs of at most kRun rows (so that

@@ -28,6 +28,33 @@ Vec3 LbmSolver::link_force_si(int group) const {
               config_.units.force_to_si(p.z()));
 }
 
+void LbmSolver::particle_momentum_from_exact() {
+  group_momentum_.resize(particle_exact_.size());
+  group_torque_.resize(particle_exact_.size());
+  for (std::size_t g = 0; g < particle_exact_.size(); ++g)
+    for (int a = 0; a < 3; ++a) {
+      group_momentum_[g][a] = particle_exact_[g][a].value();
+      group_torque_[g][a] = particle_exact_[g][3 + a].value();
+    }
+}
+
+void LbmSolver::reduce_link_momentum(
+    const std::function<void(std::int64_t*, int)>& sum_over_ranks) {
+  std::vector<std::int64_t> parts;
+  parts.reserve(particle_exact_.size() * 18);
+  for (const auto& group : particle_exact_)
+    for (const ExactSum& s : group) parts.insert(parts.end(), {s.hi, s.lo, s.unbounded});
+  sum_over_ranks(parts.data(), static_cast<int>(parts.size()));
+  std::size_t k = 0;
+  for (auto& group : particle_exact_)
+    for (ExactSum& s : group) {
+      s.hi = parts[k++];
+      s.lo = parts[k++];
+      s.unbounded = parts[k++];
+    }
+  particle_momentum_from_exact();
+}
+
 Vec3 LbmSolver::link_torque_si(int group) const {
   // Torque = force x length: the lattice torque carries one more dx than the force.
   const Vec3& t = group_torque_.at(group);

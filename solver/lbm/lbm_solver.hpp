@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/exact_sum.hpp"
 #include "solver/common/halo_exchange.hpp"
 #include "solver/common/parallel.hpp"
 #include "solver/common/state_buffer.hpp"
@@ -18,6 +19,18 @@
 #include "solver/lbm/lbm_config.hpp"
 
 namespace rwmi::lbm {
+
+// A fluid mass in lattice units (rest density 1 per node): the nodes counted and the exact sum
+// of their deviations from rest density.
+struct FluidMass {
+  std::int64_t nodes = 0;
+  ExactSum deviation;
+  void add(const FluidMass& o) {
+    nodes += o.nodes;
+    deviation.add(o.deviation);
+  }
+  double value() const { return static_cast<double>(nodes) + deviation.value(); }
+};
 
 class LbmSolver {
  public:
@@ -71,9 +84,16 @@ class LbmSolver {
   virtual const std::vector<LinkGroup>& link_groups() const = 0;
   // link_torque(g) is the angular momentum given to group g about its links' arm origin (the
   // body centre), link_torque_si(g) in N m.
+  // The particle groups' momentum and torque are exact sums (ExactSum): the same bits for any
+  // thread count and link order.
   const std::vector<Vec3>& link_momentum() const { return group_momentum_; }
   const std::vector<Vec3>& link_torque() const { return group_torque_; }
   Vec3 link_force_si(int group) const;
+  // A distributed run: the particle groups' momentum and torque of every rank's links (each
+  // rank counts the links of its own nodes), summed exactly by `sum_over_ranks` (an integer sum
+  // over the ranks, in place): every rank then holds the whole bodies' values, the same bits
+  // as one rank's run.
+  void reduce_link_momentum(const std::function<void(std::int64_t*, int)>& sum_over_ranks);
   Vec3 link_torque_si(int group) const;
   // Momentum given to each domain face (x_min..z_max) and to the solid-flag surface in the last
   // step, lattice units.
@@ -87,8 +107,9 @@ class LbmSolver {
   virtual void compute_moments(std::vector<double>& rho,
                                std::array<std::vector<double>, 3>& u) const = 0;
   // Sum of the populations over the nodes with owner[n] < 0 (lattice units): the fluid mass
-  // when `owner` marks the nodes that bodies cover (fluid-particle coupling).
-  virtual double mass_where_unowned(const std::vector<std::int32_t>& owner) const = 0;
+  // when `owner` marks the nodes that bodies cover (fluid-particle coupling). An exact sum
+  // (FluidMass): the same bits for any thread count, and over ranks once their parts are added.
+  virtual FluidMass mass_where_unowned(const std::vector<std::int32_t>& owner) const = 0;
   // Sets node n to the equilibrium at density rho and velocity u (lattice units).
   void set_equilibrium(index_t n, double rho, const Vec3& u);
   // Sets each nodes[k] to the equilibrium at density 1 and velocity u[k] (lattice units), in
@@ -134,10 +155,14 @@ class LbmSolver {
   // the kernel, the interior rows, finish (the halo filled), the halo rows -- the even step
   // reads only a node's own slots, so the interior does not wait for the halo. `progress`
   // (optional) drives the messages on between batches of interior rows.
+  // `every_step`: before every step instead (moving bodies, whose refill after each step reads
+  // the halo; the populations are node-local in both AA phases, so either can be exchanged),
+  // never overlapped.
   struct PopulationExchange {
     std::function<void(const SoaField&)> exchange, start, finish;
     std::function<void()> progress;           // called between batches of the interior rows
     std::array<int, 3> halo_lo{}, halo_hi{};  // halo layers per side of the block
+    bool every_step = false;
   };
   void set_population_exchange(PopulationExchange exchange) { exchange_ = std::move(exchange); }
 
@@ -166,6 +191,9 @@ class LbmSolver {
   long steps_ = 0;
   std::vector<std::uint8_t> solid_;
   std::vector<Vec3> group_momentum_, group_torque_;
+  // Per particle group: the exact force (0-2) and torque (3-5) of the last step's links.
+  std::vector<std::array<ExactSum, 6>> particle_exact_;
+  void particle_momentum_from_exact();  // group_momentum_ and group_torque_ from them
   std::array<Vec3, 7> wall_momentum_{};
   std::array<double, 3> force_lb_{};
   PopulationExchange exchange_;

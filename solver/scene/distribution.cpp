@@ -14,14 +14,11 @@ namespace rwmi::scene {
 
 namespace {
 
-// A distributed run refuses what it cannot do yet, naming the key (issue 17 builds the rest).
-void refuse_unsupported(const Scene& scene, int ranks) {
-  const std::string why = "absent or off in a run on " + std::to_string(ranks) +
-                          " ranks (distributed runs do not support it yet; run on one rank)";
-  if (scene.bodies.enabled) throw InputError("particles", "(present)", why);
-  if (scene.output.boundary_height.enabled)
-    throw InputError("output.boundary_height", "(present)", why);
-  if (scene.output.dispersion.enabled) throw InputError("output.dispersion", "(present)", why);
+// The halo layers of a scene's blocks: three with bodies in the lattice Boltzmann fluid (their
+// moving boundary reads the halo after every step), else two (block_decomposition.hpp).
+int halo_layers_for(const Scene& scene) {
+  return scene.fluid.model == FlowModel::kLbm && scene.bodies.enabled ? kCoupledHaloLayers
+                                                                      : kHaloLayers;
 }
 
 // The whole grid's cell of coordinate q on one axis, clamped to the grid.
@@ -92,7 +89,11 @@ std::array<int, 3> choose_weighted_blocks(const Scene& scene, const NodeGrid& g,
   const double particle_s = kParticleWalkSeconds / static_cast<double>(scene.numerics.solute_every);
   std::array<int, 3> best = {0, 0, 0};
   double best_cost = std::numeric_limits<double>::infinity();
-  for (const std::array<int, 3>& p : block_candidates(ranks, n)) {
+  const int layers = halo_layers_for(scene);
+  // kHaloNodeSeconds is two layers every second step, one a step; the coupled exchange moves
+  // `layers` every step.
+  const double halo_s = kHaloNodeSeconds * (layers == kCoupledHaloLayers ? layers : 1.0);
+  for (const std::array<int, 3>& p : block_candidates(ranks, n, layers)) {
     // The share of each block along each axis, then the busiest block (the solute taken as
     // separable: exact for boxes and bands).
     std::array<std::vector<double>, 3> share;
@@ -119,13 +120,14 @@ std::array<int, 3> choose_weighted_blocks(const Scene& scene, const NodeGrid& g,
         }
     // The exchange, and a tie-break by the halo surface for scenes without a lattice.
     const double surface = halo_surface(p, n, g.periodic);
-    const double cost = busiest + surface * (lbm ? kHaloNodeSeconds : 1e-15);
+    const double cost = busiest + surface * (lbm ? halo_s : 1e-15);
     if (cost < best_cost * (1 - 1e-9)) {
       best_cost = cost;
       best = p;
     }
   }
-  if (best[0] == 0) return choose_blocks(ranks, n, g.periodic, "mpirun -np");  // names the error
+  if (best[0] == 0)  // names the error
+    return choose_blocks(ranks, n, g.periodic, "mpirun -np", layers);
   return best;
 }
 
@@ -158,15 +160,16 @@ Distribution make_distribution(const Scene& scene, Communicator& comm) {
   d.comm = &comm;
   d.whole = whole_node_grid(scene);
   const int ranks = comm.size();
-  if (ranks > 1) refuse_unsupported(scene, ranks);
+  const int layers = halo_layers_for(scene);
+  d.exchange_every_step = layers == kCoupledHaloLayers;
   const std::array<int, 3> cells = d.whole.n;
   std::array<int, 3> blocks = scene.numerics.blocks;
   if (blocks[0] == 0) {
     blocks = choose_weighted_blocks(scene, d.whole, ranks);
   } else {
-    validate_blocks(blocks, ranks, cells, "numerics.blocks");
+    validate_blocks(blocks, ranks, cells, "numerics.blocks", layers);
   }
-  d.layout = make_block_layout(cells, d.whole.periodic, blocks, comm.rank());
+  d.layout = make_block_layout(cells, d.whole.periodic, blocks, comm.rank(), layers);
   return d;
 }
 
@@ -192,6 +195,17 @@ lbm::LbmConfig block_lattice(const lbm::LbmConfig& whole, const Distribution& d)
     if (l.rank_hi[a] >= 0) c.faces[2 * a + 1].kind = lbm::BoundaryKind::kBlock;
   }
   return c;
+}
+
+coupling::LatticeWindow lattice_window(const Distribution& d) {
+  const BlockLayout& l = d.layout;
+  coupling::LatticeWindow w;
+  w.first = l.extended_first();
+  w.whole_cells = l.cells;
+  w.whole_periodic = d.whole.periodic;
+  w.halo_lo = l.halo_lo;
+  w.halo_hi = l.halo_hi;
+  return w;
 }
 
 int owner_of(const Vec3& p, const Distribution& d) {
@@ -379,6 +393,22 @@ SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm) {
 double sum_over_ranks(double value, Communicator& comm) {
   comm.sum(&value, 1);
   return value;
+}
+
+coupling::SoluteBodyStats summed_solute_body_stats(const coupling::SoluteBodyStats& mine,
+                                                   Communicator& comm) {
+  coupling::SoluteBodyStats s = mine;
+  std::uint64_t* counts[] = {
+      &s.inside_inside,    &s.inside_outside,   &s.outside_inside, &s.returned_to_start,
+      &s.removed_at_start, &s.refill_fallbacks, &s.left,           &s.bisection_iterations};
+  double v[8];
+  for (int k = 0; k < 8; ++k) v[k] = static_cast<double>(*counts[k]);
+  comm.sum(v, 8);
+  for (int k = 0; k < 8; ++k) *counts[k] = static_cast<std::uint64_t>(v[k]);
+  double longest = s.bisection_max;
+  comm.max(&longest, 1);
+  s.bisection_max = static_cast<int>(longest);
+  return s;
 }
 
 }  // namespace rwmi::scene

@@ -21,6 +21,8 @@
 #include "solver/common/block_decomposition.hpp"
 #include "solver/common/communicator.hpp"
 #include "solver/common/halo_exchange.hpp"
+#include "solver/coupling/fluid_particle.hpp"
+#include "solver/coupling/solute_particle.hpp"
 #include "solver/lbm/lbm_config.hpp"
 #include "solver/rwm/node_grid.hpp"
 #include "solver/rwm/solute_ledger.hpp"
@@ -43,10 +45,12 @@ struct Distribution {
   Communicator* comm = nullptr;
   BlockLayout layout;
   NodeGrid whole;  // the whole lattice's node grid
+  // Bodies in the lattice Boltzmann fluid: kCoupledHaloLayers layers, exchanged before every
+  // step (else kHaloLayers before every AA pair).
+  bool exchange_every_step = false;
 };
 
-// The decomposition of `scene` over comm.size() ranks (numerics.blocks, or chosen); throws
-// InputError for what a distributed run does not support yet.
+// The decomposition of `scene` over comm.size() ranks (numerics.blocks, or chosen).
 Distribution make_distribution(const Scene& scene, Communicator& comm);
 
 // The split chosen when numerics.blocks is absent: among block_candidates, the one whose
@@ -67,6 +71,9 @@ NodeGrid whole_node_grid(const Scene& scene);
 NodeGrid block_grid(const Distribution& d);
 // This rank's block of the lattice: its nodes with halos, kBlock faces on the shared sides.
 lbm::LbmConfig block_lattice(const lbm::LbmConfig& whole, const Distribution& d);
+
+// This rank's lattice as a window of the whole for the fluid-particle coupling.
+coupling::LatticeWindow lattice_window(const Distribution& d);
 
 // The rank whose block holds the cell of position p (positions already inside the domain).
 int owner_of(const Vec3& p, const Distribution& d);
@@ -121,5 +128,9 @@ std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& par
 // The ledger of the whole run: every count summed over the ranks (in rank order).
 SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm);
 double sum_over_ranks(double value, Communicator& comm);
+// The solute-body counts of the whole run: summed over the ranks, the longest bisection the
+// longest of all.
+coupling::SoluteBodyStats summed_solute_body_stats(const coupling::SoluteBodyStats& mine,
+                                                   Communicator& comm);
 
 }  // namespace rwmi::scene

@@ -7,23 +7,24 @@ namespace rwmi::scene {
 namespace {
 
 // Rank 0: the whole field from every rank's interior (empty elsewhere).
-std::vector<double> gather_field(const std::vector<double>& block, const Distribution& d) {
-  const std::vector<double> mine = interior_box(block, d.layout);
-  Bytes bytes(mine.size() * sizeof(double));
+template <class T>
+std::vector<T> gather_field(const std::vector<T>& block, const Distribution& d) {
+  const std::vector<T> mine = interior_box(block, d.layout);
+  Bytes bytes(mine.size() * sizeof(T));
   std::memcpy(bytes.data(), mine.data(), bytes.size());
   const std::vector<Bytes> parts = d.comm->gather(bytes, 0);
-  std::vector<double> whole;
+  std::vector<T> whole;
   if (d.layout.rank != 0) return whole;
   const NodeGrid& g = d.whole;
-  whole.assign(g.node_count(), 0.0);
+  whole.assign(g.node_count(), T{});
   for (int r = 0; r < static_cast<int>(parts.size()); ++r) {
     const BlockLayout b = make_block_layout(g.n, g.periodic, d.layout.blocks, r);
     std::size_t offset = 0;
     for (int k = 0; k < b.count[2]; ++k)
       for (int j = 0; j < b.count[1]; ++j) {
         std::memcpy(whole.data() + g.linear_index(b.first[0], b.first[1] + j, b.first[2] + k),
-                    parts[r].data() + offset, b.count[0] * sizeof(double));
-        offset += b.count[0] * sizeof(double);
+                    parts[r].data() + offset, b.count[0] * sizeof(T));
+        offset += b.count[0] * sizeof(T);
       }
   }
   return whole;
@@ -51,6 +52,11 @@ GatheredStep gather_step(Simulation& sim, const Distribution& d) {
     g.density = gather_field(*f.density, d);
     for (int a = 0; a < 3; ++a) g.velocity[a] = gather_field((*f.velocity)[a], d);
   }
+  if (const std::vector<std::int32_t>* solid = sim.solid_map()) {
+    g.solid = gather_field(*solid, d);
+    g.fluid_mass_change = fluid_mass_change_kg(sim);  // a collective
+  }
+  g.bodies = &sim;
   return g;
 }
 

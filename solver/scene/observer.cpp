@@ -38,37 +38,45 @@ const std::vector<double>& StepView::concentration() const {
 FluidFields StepView::fluid() const {
   if (!gathered_) return simulation_->fluid_fields();
   if (gathered_->density.empty()) return {};
-  return {&gathered_->density, &gathered_->velocity, nullptr};
+  return {&gathered_->density, &gathered_->velocity,
+          gathered_->solid.empty() ? nullptr : &gathered_->solid};
+}
+
+const dem::DemSystem* StepView::dem() const {
+  const Simulation* sim = gathered_ ? gathered_->bodies : simulation_;
+  return sim ? sim->dem() : nullptr;
 }
 
 std::size_t StepView::body_count() const {
-  if (gathered_) return 0;
-  return simulation_->dem() ? simulation_->dem()->bodies().size() : 0;
+  return dem() ? dem()->bodies().size() : 0;
 }
 
 int StepView::body_shape(std::size_t body) const {
-  return simulation_->dem()->bodies().shape[body];
+  return dem()->bodies().shape[body];
 }
 
 Pose StepView::body_shape_pose(std::size_t body) const {
-  return simulation_->dem()->shape_frame_pose(body);
+  return dem()->shape_frame_pose(body);
 }
 
 Vec3 StepView::body_velocity(std::size_t body) const {
-  return simulation_->dem()->bodies().velocity[body];
+  return dem()->bodies().velocity[body];
 }
 
 double StepView::body_volume(std::size_t body) const {
-  return simulation_->dem()->bodies().volume[body];
+  return dem()->bodies().volume[body];
 }
 
 double StepView::fluid_mass_change() const {
-  if (gathered_ || !simulation_->fluid_bodies()) return 0.0;
-  const FluidBodyTotals t = simulation_->fluid_body_totals();
-  const double dx = simulation_->scene().domain.dx;
+  return gathered_ ? gathered_->fluid_mass_change : fluid_mass_change_kg(*simulation_);
+}
+
+double fluid_mass_change_kg(const Simulation& sim) {
+  if (!sim.fluid_bodies()) return 0.0;
+  const FluidBodyTotals t = sim.fluid_body_totals();
+  const double dx = sim.scene().domain.dx;
   // The lattice mass is in units of the reference density times a node's volume.
-  return (t.fluid_mass_end - t.fluid_mass_start) * simulation_->scene().fluid.density * dx * dx *
-         dx;
+  return (t.fluid_mass_end - t.fluid_mass_start) * sim.scene().fluid.density * dx * dx * dx;
 }
 
 }  // namespace rwmi::scene

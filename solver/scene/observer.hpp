@@ -14,14 +14,18 @@
 #include "solver/scene/scene.hpp"
 #include "solver/scene/scene_output.hpp"
 
+namespace rwmi::dem {
+class DemSystem;
+}
+
 namespace rwmi::scene {
 
 class Simulation;
 struct RunSummary;
 
 // A distributed run's step for the observers (which run on rank 0 only): every rank's block
-// and solute gathered onto the whole grid (gathered_step.hpp). No bodies: they are not
-// distributed yet.
+// and solute gathered onto the whole grid (gathered_step.hpp). The bodies are replicated on
+// every rank: rank 0's simulation gives them.
 struct GatheredStep {
   long long step = 0;
   double time = 0.0;
@@ -30,6 +34,9 @@ struct GatheredStep {
   std::vector<double> concentration;
   std::vector<double> density;                  // lbm: SI, whole grid
   std::array<std::vector<double>, 3> velocity;  // lbm: SI, whole grid
+  std::vector<std::int32_t> solid;              // lbm with bodies: the body id per node, or -1
+  double fluid_mass_change = 0.0;               // [kg] (StepView::fluid_mass_change)
+  const Simulation* bodies = nullptr;           // rank 0's simulation, for its bodies
 };
 
 // The state of a run at one step, as views into the solver's own storage. Valid during the
@@ -67,8 +74,13 @@ class StepView {
   Simulation* simulation_ = nullptr;
   const Scene* scene_ = nullptr;
   const GatheredStep* gathered_ = nullptr;  // instead of simulation_
+  const dem::DemSystem* dem() const;        // the bodies (null without)
   const std::vector<ShapeMesh>& meshes_;
 };
+
+// The fluid's mass change since the start [kg] (StepView::fluid_mass_change); a collective on a
+// distributed run.
+double fluid_mass_change_kg(const Simulation& sim);
 
 class Observer {
  public:

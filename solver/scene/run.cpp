@@ -41,7 +41,9 @@ class RunOutputs {
         output_stage_(sim.stages().add("output")) {
     const OutputConfig& out = sim.scene().output;
     if (sim.dem() && needs_shape_meshes()) meshes_ = shape_meshes(sim.scene(), out.surface_cells);
-    if (sim.dem() && out.bodies_enabled) {
+    // The bodies are replicated on every rank of a distributed run: rank 0 writes them.
+    const bool root = !sim.distribution() || sim.distribution()->layout.rank == 0;
+    if (sim.dem() && out.bodies_enabled && root) {
       bodies_ = std::make_unique<BodyOutput>(dir, output_.step_digits(),
                                              out.body_surfaces ? &meshes_ : nullptr);
       body_series_ =
@@ -274,8 +276,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
   double wall_before = 0.0;  // of the checkpointed run [s]
   const std::optional<io::Checkpoint> restart = restore_simulation(sim, options, dir, wall_before);
   // The solver's own measurements observe the run like vis/'s snapshots, after them.
-  const std::unique_ptr<Observer> boundary = make_boundary_observer(scene, dir);
-  const std::unique_ptr<Observer> dispersion = make_dispersion_observer(scene, dir);
+  // On a distributed run they observe the step gathered on rank 0, as vis/'s observers do.
+  const std::unique_ptr<Observer> boundary = root ? make_boundary_observer(scene, dir) : nullptr;
+  const std::unique_ptr<Observer> dispersion =
+      root ? make_dispersion_observer(scene, dir) : nullptr;
   std::vector<Observer*> all_observers = observers;
   for (Observer* o : {boundary.get(), dispersion.get()})
     if (o) all_observers.push_back(o);
@@ -329,7 +333,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options,
     summary.halo_exchanges = d.halo_exchanges;
   }
   summary.bodies = final_body_totals(sim);
-  if (const auto* s = sim.solute_body_stats()) summary.solute_bodies = *s;
+  if (const auto* s = sim.solute_body_stats())
+    summary.solute_bodies = distribution ? summed_solute_body_stats(*s, *options.comm) : *s;
   if (sim.fluid_bodies()) summary.fluid_bodies = sim.fluid_body_totals();
   summary.stages = sim.stages();
   summary.wall_s = wall_before + total.seconds();

@@ -82,7 +82,8 @@ void Simulation::set_up_halo_exchange() {
     distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
     ++distribution_stats_.halo_exchanges;
   };
-  if (halo_->overlappable() && scene_.numerics.overlap_halo) {
+  e.every_step = distribution_->exchange_every_step;
+  if (halo_->overlappable() && scene_.numerics.overlap_halo && !e.every_step) {
     e.start = [this, timed](const SoaField& f) { timed([&] { halo_->start(f); }); };
     e.progress = [this] { halo_->progress(); };
     e.finish = [this, timed](const SoaField& f) {
@@ -118,14 +119,56 @@ void Simulation::setup_fluid_bodies() {
   coupling::FluidParticleParams params;
   params.rule = scene_.bodies.bounce_back;
   params.origin = scene_.domain.min;
+  if (distribution_) params.window = lattice_window(*distribution_);
   fluid_bodies_ = std::make_unique<coupling::FluidParticleCoupling>(body_shapes_, *fluid_, params);
   fluid_bodies_->update(body_kinematics());
   fluid_body_totals_.bounce_back = coupling::bounce_back_name(params.rule);
   // The initial mapping is where the fluid starts, not a change of it: only its link and solid
-  // node counts are kept.
-  fluid_body_totals_.links = fluid_bodies_->stats().links;
-  fluid_body_totals_.solid_nodes = fluid_bodies_->stats().solid_nodes;
-  fluid_body_totals_.fluid_mass_start = fluid_bodies_->fluid_mass();
+  // node counts are kept (over all ranks: each counts its own nodes).
+  const coupling::MappingStats start = mapping_stats_over_ranks(fluid_bodies_->stats());
+  fluid_body_totals_.links = start.links;
+  fluid_body_totals_.solid_nodes = start.solid_nodes;
+  fluid_body_totals_.fluid_mass_start = fluid_mass_over_ranks();
+}
+
+// The counts of an update summed over the ranks (in rank order): each rank counts the nodes and
+// links of its own block. On one rank, the update's own.
+coupling::MappingStats Simulation::mapping_stats_over_ranks(
+    const coupling::MappingStats& mine) const {
+  if (!distribution_) return mine;
+  coupling::MappingStats s = mine;
+  double v[] = {static_cast<double>(s.covered),
+                static_cast<double>(s.uncovered),
+                static_cast<double>(s.refill_bounce),
+                static_cast<double>(s.refill_equilibrium),
+                static_cast<double>(s.links),
+                static_cast<double>(s.solid_nodes),
+                s.mass_covered,
+                s.mass_refilled};
+  distribution_->comm->sum(v, 8);
+  s.covered = static_cast<std::uint64_t>(v[0]);
+  s.uncovered = static_cast<std::uint64_t>(v[1]);
+  s.refill_bounce = static_cast<std::uint64_t>(v[2]);
+  s.refill_equilibrium = static_cast<std::uint64_t>(v[3]);
+  s.links = static_cast<std::uint64_t>(v[4]);
+  s.solid_nodes = static_cast<std::uint64_t>(v[5]);
+  s.mass_covered = v[6];
+  s.mass_refilled = v[7];
+  return s;
+}
+
+// Each rank's own nodes, added exactly over the ranks: the same bits as one rank's mass.
+double Simulation::fluid_mass_over_ranks() const {
+  lbm::FluidMass m = fluid_bodies_->fluid_mass_parts();
+  if (distribution_) {
+    std::int64_t parts[] = {m.nodes, m.deviation.hi, m.deviation.lo, m.deviation.unbounded};
+    distribution_->comm->sum(parts, 4);
+    m.nodes = parts[0];
+    m.deviation.hi = parts[1];
+    m.deviation.lo = parts[2];
+    m.deviation.unbounded = parts[3];
+  }
+  return m.value();
 }
 
 coupling::BodyKinematics Simulation::body_kinematics() const {
@@ -145,7 +188,7 @@ coupling::BodyKinematics Simulation::body_kinematics() const {
 
 FluidBodyTotals Simulation::fluid_body_totals() const {
   FluidBodyTotals t = fluid_body_totals_;
-  if (fluid_bodies_) t.fluid_mass_end = fluid_bodies_->fluid_mass();
+  if (fluid_bodies_) t.fluid_mass_end = fluid_mass_over_ranks();
   return t;
 }
 
@@ -235,6 +278,9 @@ void Simulation::point_walk_sampler_at_kept_velocity() {
 // numerics.hydro_force_average the mean of this step's and the last step's.
 void Simulation::apply_hydrodynamic_forces() {
   if (!fluid_bodies_) return;  // a particles section without bodies
+  if (distribution_)           // each rank's links of its own nodes, summed exactly over the ranks
+    fluid_->reduce_link_momentum(
+        [this](std::int64_t* v, int n) { distribution_->comm->sum(v, n); });
   fluid_bodies_->forces(hydro_force_, hydro_torque_);
   if (scene_.bodies.hydro_force_average) {
     coupling::average_with_previous(hydro_force_, hydro_force_previous_);
@@ -285,7 +331,7 @@ void Simulation::throw_failed_solve(const dem::ContactStats& st) const {
 void Simulation::update_moving_boundaries() {
   if (!fluid_bodies_) return;
   fluid_bodies_->update(body_kinematics());
-  fluid_body_totals_.add(fluid_bodies_->stats());
+  fluid_body_totals_.add(mapping_stats_over_ranks(fluid_bodies_->stats()));
 }
 
 // With numerics.solute_every = k the walk steps from t_{n+1-k} to t_{n+1} on every k-th step
@@ -298,6 +344,11 @@ void Simulation::step_solute() {
   const auto step = static_cast<std::uint64_t>(step_ / k);
   const bool kept = fluid_ && k > 1;
   random_walk_step(solutes_, kept ? walk_sampler_ : sampler_, domain_, walk_, step, ledger_);
+  // The bodies (replicated on every rank) before the hand-over: the interaction needs each
+  // particle's start x_p, which stays with the rank that moved it.
+  if (solute_bodies_)
+    solute_body_stats_.add(
+        solute_bodies_->apply(solutes_, poses_before_, body_poses(), step, ledger_));
   if (distribution_) {
     const Stopwatch clock;
     const Migration m = migrate_solutes(solutes_, ledger_, *distribution_);
@@ -305,9 +356,6 @@ void Simulation::step_solute() {
     distribution_stats_.all_to_all += m.all_to_all ? 1 : 0;
     distribution_stats_.migration_s += clock.seconds();
   }
-  if (solute_bodies_)
-    solute_body_stats_.add(
-        solute_bodies_->apply(solutes_, poses_before_, body_poses(), step, ledger_));
 }
 
 FluidFields Simulation::fluid_fields() {

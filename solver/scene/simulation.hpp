@@ -67,7 +67,8 @@ class Simulation {
   // Their poses and velocities for the fluid (empty without bodies).
   coupling::BodyKinematics body_kinematics() const;
   // The fluid-particle coupling (null unless the scene has lbm and bodies), its totals so far
-  // (fluid mass at the start; fluid_mass_end is filled by fluid_body_totals()).
+  // (fluid mass at the start; fluid_mass_end is filled by fluid_body_totals(), a collective on
+  // a distributed run; the counts are over all ranks).
   const coupling::FluidParticleCoupling* fluid_bodies() const { return fluid_bodies_.get(); }
   FluidBodyTotals fluid_body_totals() const;
   // The body id of each lattice node (-1: fluid); null without the fluid-particle coupling.
@@ -110,6 +111,8 @@ class Simulation {
   void setup_solute_bodies();
   void setup_fluid_bodies();
   void set_up_halo_exchange();
+  coupling::MappingStats mapping_stats_over_ranks(const coupling::MappingStats& mine) const;
+  double fluid_mass_over_ranks() const;  // collective on a distributed run
   void keep_walk_velocity();
   void point_walk_sampler_at_kept_velocity();
   void save_walk_interval(StateWriter& out) const;

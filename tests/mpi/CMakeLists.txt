@@ -28,23 +28,33 @@ foreach(ranks 2 4)
             $<TARGET_FILE:test_distributed_equivalence>)
   set_tests_properties(mpi.equivalence.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
     ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
-  # The command line: mpirun -np N rwmi run, its .pvti / .pvtp / .pvd read back by VTK's
-  # parallel readers and compared with the one-rank run's files.
-  add_test(NAME mpi.run_outputs.${ranks}_ranks
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh $<TARGET_FILE:rwmi>
-            $<TARGET_FILE:rwmi_compare_outputs> ${MPIEXEC_EXECUTABLE} ${ranks}
-            ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json ${CMAKE_CURRENT_BINARY_DIR}/run_${ranks})
-  set_tests_properties(mpi.run_outputs.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
-    ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
-  # Snapshots composited on rank 0, and a run cut at 200 steps and restarted from its
-  # per-rank checkpoints: byte-identical to the run on one rank / in one go.
-  foreach(check snapshots restart)
-    add_test(NAME mpi.${check}.${ranks}_ranks
-      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${check}.sh $<TARGET_FILE:rwmi>
-              ${MPIEXEC_EXECUTABLE} ${ranks} ${CMAKE_CURRENT_SOURCE_DIR}/lbm_solute.json
-              ${CMAKE_CURRENT_BINARY_DIR}/${check}_${ranks})
-    set_tests_properties(mpi.${check}.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+  # Two scenes: the fluid and the solute (lbm_solute.json), and with moving bodies in both
+  # (coupled.json, tests named mpi.coupled.*).
+  foreach(scene lbm_solute coupled)
+    if(scene STREQUAL "coupled")
+      set(prefix mpi.coupled)
+    else()
+      set(prefix mpi)
+    endif()
+    set(scene_file ${CMAKE_CURRENT_SOURCE_DIR}/${scene}.json)
+    # The command line: mpirun -np N rwmi run, its .pvti / .pvtp / .pvd read back by VTK's
+    # parallel readers and compared with the one-rank run's files (and bodies.csv).
+    add_test(NAME ${prefix}.run_outputs.${ranks}_ranks
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh $<TARGET_FILE:rwmi>
+              $<TARGET_FILE:rwmi_compare_outputs> ${MPIEXEC_EXECUTABLE} ${ranks} ${scene_file}
+              ${CMAKE_CURRENT_BINARY_DIR}/${scene}_run_${ranks})
+    set_tests_properties(${prefix}.run_outputs.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
       ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+    # Snapshots composited on rank 0, and a run cut at 200 steps and restarted from its
+    # per-rank checkpoints: byte-identical to the run on one rank / in one go.
+    foreach(check snapshots restart)
+      add_test(NAME ${prefix}.${check}.${ranks}_ranks
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_${check}.sh $<TARGET_FILE:rwmi>
+                ${MPIEXEC_EXECUTABLE} ${ranks} ${scene_file}
+                ${CMAKE_CURRENT_BINARY_DIR}/${scene}_${check}_${ranks})
+      set_tests_properties(${prefix}.${check}.${ranks}_ranks PROPERTIES LABELS "unit;mpi"
+        ENVIRONMENT "${RWMI_MPI_ENV}" TIMEOUT 600)
+    endforeach()
   endforeach()
 endforeach()
 add_test(NAME mpi.refusals

@@ -19,7 +19,8 @@ for r in $(seq 0 $((ranks - 1))); do
 done
 run "$ranks" --restart "$work/cut" "${checkpoint[@]}" --set numerics.steps=300
 for f in "$work"/whole/fields_000300* "$work"/whole/solute_000300* "$work"/whole/*.pvd \
-  "$work"/whole/snapshots/frame_* "$work"/whole/snapshots/frames.csv; do
+  "$work"/whole/snapshots/frame_* "$work"/whole/snapshots/frames.csv \
+  $(ls "$work"/whole/bodies.csv "$work"/whole/particle*_000300.vtp 2>/dev/null); do
   cmp "$f" "$work/cut/${f#"$work"/whole/}" || { echo "differs: ${f#"$work"/whole/}"; exit 1; }
 done
 echo "the restarted run's step-300 pieces, .pvd lists and snapshots equal the run in one go"

@@ -1,8 +1,11 @@
-// rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR: reads every step of the one-rank run's
-// fields.pvd / solute.pvd (.vti, .vtp) and of the distributed run's (.pvti, .pvtp, read by VTK's
-// parallel XML readers, as ParaView does), and compares them: the same whole extent, origin and
-// spacing; every point array value for value; every solute particle's position, matched by
-// particle_id. Prints one line per file and exits 1 on any difference (0 when all agree).
+// rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR [TOLERANCE]: reads every step of the one-rank
+// run's fields.pvd / solute.pvd (.vti, .vtp) and of the distributed run's (.pvti, .pvtp, read by
+// VTK's parallel XML readers, as ParaView does), and compares them: the same whole extent, origin
+// and spacing; every point array value for value; every solute particle's position, matched by
+// particle_id. With TOLERANCE t, a value may differ by t times the largest magnitude of its
+// array, a position by t times the largest coordinate magnitude (a coupled run, whose body
+// forces are summed in another order; docs/distributed.md). Prints one line per file and exits 1
+// on any difference (0 when all agree). A run without solute has no solute.pvd.
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -15,6 +18,7 @@
 #include <vtkXMLPPolyDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -25,6 +29,17 @@
 #include <vector>
 
 namespace {
+
+double tolerance = 0.0;  // relative; 0: bit for bit
+
+// Whether a and b agree within `tolerance` times `scale`, tracking the largest relative gap.
+double largest_gap = 0.0;
+bool agree(double a, double b, double scale) {
+  if (a == b) return true;
+  const double gap = std::abs(a - b) / (scale > 0 ? scale : 1.0);
+  largest_gap = std::max(largest_gap, gap);
+  return gap <= tolerance;
+}
 
 std::vector<std::string> pvd_files(const std::string& pvd) {
   std::ifstream in(pvd);
@@ -74,10 +89,23 @@ int compare_images(const std::string& a_path, const std::string& b_path) {
       ++bad;
       continue;
     }
+    double scale = 0.0;
+    for (vtkIdType t = 0; t < x->GetNumberOfTuples(); ++t)
+      for (int c = 0; c < x->GetNumberOfComponents(); ++c)
+        scale = std::max(scale, std::abs(x->GetComponent(t, c)));
     for (vtkIdType t = 0; t < x->GetNumberOfTuples(); ++t)
       for (int c = 0; c < x->GetNumberOfComponents(); ++c) {
         ++values;
-        if (x->GetComponent(t, c) != y->GetComponent(t, c)) ++differ;
+        if (agree(x->GetComponent(t, c), y->GetComponent(t, c), scale)) continue;
+        if (differ++ < 4) {  // the first differences, as places to look
+          int dims[3];
+          ia->GetDimensions(dims);
+          const long long ijk[3] = {t % dims[0], (t / dims[0]) % dims[1],
+                                    t / (static_cast<long long>(dims[0]) * dims[1])};
+          std::printf("  difference: %s[%d] at node (%lld, %lld, %lld): %.17g vs %.17g\n",
+                      x->GetName(), c, ijk[0], ijk[1], ijk[2], x->GetComponent(t, c),
+                      y->GetComponent(t, c));
+        }
       }
   }
   std::printf("%s vs %s: %d arrays, %lld values, %lld differ%s\n", a_path.c_str(), b_path.c_str(),
@@ -109,7 +137,9 @@ int compare_clouds(const std::string& a_path, const std::string& b_path) {
     double xa[3], xb[3];
     pa->GetPoint(it->second, xa);
     pb->GetPoint(p, xb);
-    if (xa[0] != xb[0] || xa[1] != xb[1] || xa[2] != xb[2]) ++differ;
+    const double scale = std::max({std::abs(xa[0]), std::abs(xa[1]), std::abs(xa[2])});
+    if (!agree(xa[0], xb[0], scale) || !agree(xa[1], xb[1], scale) || !agree(xa[2], xb[2], scale))
+      ++differ;
   }
   const bool count_differs = pa->GetNumberOfPoints() != pb->GetNumberOfPoints();
   std::printf("%s vs %s: %lld / %lld particles, %lld positions differ, %lld ids unknown\n",
@@ -121,15 +151,16 @@ int compare_clouds(const std::string& a_path, const std::string& b_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR\n");
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: rwmi_compare_outputs SERIAL_DIR PARALLEL_DIR [TOLERANCE]\n");
     return 2;
   }
+  if (argc == 4) tolerance = std::stod(argv[3]);
   const std::string serial = argv[1], parallel = argv[2];
   int failures = 0;
   const auto fa = pvd_files(serial + "/fields.pvd"), fb = pvd_files(parallel + "/fields.pvd");
   const auto sa = pvd_files(serial + "/solute.pvd"), sb = pvd_files(parallel + "/solute.pvd");
-  if (fa.size() != fb.size() || sa.size() != sb.size() || fa.empty() || sa.empty()) {
+  if (fa.size() != fb.size() || sa.size() != sb.size() || fa.empty()) {
     std::printf("the .pvd collections differ in length (fields %zu / %zu, solute %zu / %zu)\n",
                 fa.size(), fb.size(), sa.size(), sb.size());
     return 1;
@@ -138,6 +169,7 @@ int main(int argc, char** argv) {
     failures += compare_images(serial + "/" + fa[k], parallel + "/" + fb[k]);
   for (std::size_t k = 0; k < sa.size(); ++k)
     failures += compare_clouds(serial + "/" + sa[k], parallel + "/" + sb[k]);
-  std::printf("%d of %zu files differ\n", failures, fa.size() + sa.size());
+  std::printf("%d of %zu files differ (largest relative gap %.3g, tolerance %.3g)\n", failures,
+              fa.size() + sa.size(), largest_gap, tolerance);
   return failures == 0 ? 0 : 1;
 }

@@ -1,8 +1,10 @@
 // Distributed runs against the run on one rank, in one process per rank (run under mpirun by
 // ctest: tests/mpi/CMakeLists.txt). Every rank also runs the whole scene by itself, then compares
 // its block with it: the fluid's populations and velocity at every interior node, and the
-// position of every solute particle it holds, by id -- bit for bit, as double. The mismatches are
-// summed over the ranks, so every rank passes or fails together.
+// position of every solute particle it holds, by id -- bit for bit, as double; with bodies also
+// the solid map of its interior, and every body's pose, velocities and hydrodynamic force (the
+// bodies are replicated on every rank). The mismatches are summed over the ranks, so every rank
+// passes or fails together.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +25,7 @@ namespace rwmi::scene {
 namespace {
 
 const std::string kScene = std::string(RWMI_SOURCE_DIR) + "/tests/mpi/lbm_solute.json";
+const std::string kCoupledScene = std::string(RWMI_SOURCE_DIR) + "/tests/mpi/coupled.json";
 
 bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -36,7 +39,32 @@ struct Mismatches {
   // more than 1e-12 of the largest value -- the halo's deposits are added on the owner in
   // another order than one rank adds them), and the nodes compared.
   double concentration = 0, concentration_nodes = 0;
+  double solid = 0;        // interior nodes whose body id differs
+  double body_values = 0;  // body pose, velocity and force components that differ
 };
+
+bool same_vec(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
+}
+
+// Every body's state, bit for bit: position, orientation, velocities, the hydrodynamic force
+// and torque the DEM was given.
+double body_mismatches(const Simulation& serial, const Simulation& distributed) {
+  if (!serial.dem()) return 0;
+  const dem::RigidBodies& a = serial.dem()->bodies();
+  const dem::RigidBodies& b = distributed.dem()->bodies();
+  if (a.size() != b.size()) return 1e9;
+  double differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 4; ++c)
+      differ += !same_bits(a.orientation[i].coeffs()[c], b.orientation[i].coeffs()[c]);
+    differ += !same_vec(a.position[i], b.position[i]) + !same_vec(a.velocity[i], b.velocity[i]) +
+              !same_vec(a.angular_velocity[i], b.angular_velocity[i]) +
+              !same_vec(a.external_force[i], b.external_force[i]) +
+              !same_vec(a.external_torque[i], b.external_torque[i]);
+  }
+  return differ;
+}
 
 // Compares this rank's block of `distributed` with the whole `serial` simulation.
 Mismatches compare(Simulation& serial, Simulation& distributed, const Distribution& d) {
@@ -60,6 +88,8 @@ Mismatches compare(Simulation& serial, Simulation& distributed, const Distributi
               ++m.populations;
           for (int a = 0; a < 3; ++a)
             if (!same_bits(us[a][g], ud[a][n])) ++m.velocities;
+          if (serial.solid_map() && (*serial.solid_map())[g] != (*distributed.solid_map())[n])
+            ++m.solid;
           ++m.nodes_compared;
         }
   }
@@ -97,17 +127,19 @@ Mismatches compare(Simulation& serial, Simulation& distributed, const Distributi
       ++m.solutes;
   }
   m.solutes_here = static_cast<double>(pd.size());
+  m.body_values = body_mismatches(serial, distributed);
   return m;
 }
 
 // Runs `steps` steps of the scene both ways, comparing after every `every` steps; returns the
 // mismatches summed over the ranks (and checks that the solute is all there, once).
 // The test scene with `overrides`, and without the numerics keys in `drop`.
-Scene test_scene(const std::vector<std::string>& overrides, const std::vector<std::string>& drop) {
-  std::ifstream in(kScene);
+Scene test_scene(const std::vector<std::string>& overrides, const std::vector<std::string>& drop,
+                 const std::string& file = kScene) {
+  std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
-  nlohmann::json j = parse_json_text(text.str(), kScene);
+  nlohmann::json j = parse_json_text(text.str(), file);
   for (const std::string& key : drop) j["numerics"].erase(key);
   for (const std::string& o : overrides) apply_override(j, o);
   return build_scene(j, std::string(RWMI_SOURCE_DIR) + "/tests/mpi");
@@ -136,13 +168,16 @@ void perturb(lbm::LbmSolver& fluid, const std::array<int, 3>& cells,
 struct RunResult {
   SoluteLedger serial;
   DistributionStats distributed;
+  FluidBodyTotals serial_fluid_bodies, fluid_bodies;  // with bodies in the fluid
+  coupling::SoluteBodyStats serial_solute_bodies, solute_bodies;
 };
 
 RunResult expect_equal_runs(const std::vector<std::string>& overrides, long long steps, int every,
                             const std::array<int, 3>& expect_blocks = {0, 0, 0},
-                            const std::vector<std::string>& drop = {}) {
+                            const std::vector<std::string>& drop = {},
+                            const std::string& file = kScene) {
   Communicator& world = world_communicator();
-  const Scene scene = test_scene(overrides, drop);
+  const Scene scene = test_scene(overrides, drop, file);
   const Distribution d = make_distribution(scene, world);
   if (expect_blocks[0] > 0) {
     EXPECT_EQ(d.layout.blocks, expect_blocks);
@@ -158,10 +193,12 @@ RunResult expect_equal_runs(const std::vector<std::string>& overrides, long long
     distributed.advance();
     if ((s + 1) % every != 0) continue;
     Mismatches m = compare(serial, distributed, d);
-    double v[9] = {m.populations, m.velocities,    m.solutes,
-                   m.missing,     m.solutes_here,  m.nodes_compared,
-                   m.elsewhere,   m.concentration, m.concentration_nodes};
-    world.sum(v, 9);
+    double v[11] = {m.populations,         m.velocities,     m.solutes,    m.missing,
+                    m.solutes_here,        m.nodes_compared, m.elsewhere,  m.concentration,
+                    m.concentration_nodes, m.solid,          m.body_values};
+    world.sum(v, 11);
+    EXPECT_EQ(v[9], 0) << "solid map differs, step " << s + 1;
+    EXPECT_EQ(v[10], 0) << "bodies differ, step " << s + 1;
     EXPECT_EQ(v[7], 0) << "concentration differs, step " << s + 1;
     EXPECT_EQ(v[8], static_cast<double>(serial.grid().node_count())) << "step " << s + 1;
     EXPECT_EQ(v[6], 0) << "solute outside its rank's block, step " << s + 1;
@@ -179,7 +216,58 @@ RunResult expect_equal_runs(const std::vector<std::string>& overrides, long long
     EXPECT_EQ(total.left_total(), serial.ledger().left_total());
     EXPECT_TRUE(distributed.ledger().matches(distributed.solutes().size()));
   }
-  return {serial.ledger(), distributed.distribution_stats()};
+  RunResult r{serial.ledger(), distributed.distribution_stats(), {}, {}, {}, {}};
+  if (serial.fluid_bodies()) {
+    r.serial_fluid_bodies = serial.fluid_body_totals();
+    r.fluid_bodies = distributed.fluid_body_totals();  // a collective
+  }
+  if (serial.solute_body_stats()) {
+    r.serial_solute_bodies = *serial.solute_body_stats();
+    r.solute_bodies = summed_solute_body_stats(*distributed.solute_body_stats(), world);
+  }
+  return r;
+}
+
+// Whether body b's bounding sphere (outer radius of its shape) crosses a face between two
+// blocks of the layout, or the periodic seam of an axis.
+bool crosses_a_block_face(const Simulation& sim, const BlockLayout& l, std::size_t b) {
+  const Vec3 centre = sim.dem()->bodies().position[b];
+  const double r = sim.scene()
+                       .bodies.shapes[static_cast<std::size_t>(sim.dem()->bodies().shape[b])]
+                       .equivalent_radius;
+  const double dx = sim.scene().domain.dx;
+  for (int a = 0; a < 3; ++a)
+    for (int k = 0; k <= l.blocks[a]; ++k) {
+      const bool seam = sim.scene().domain.faces[2 * a] == FaceBoundary::kPeriodic;
+      if ((k == 0 || k == l.blocks[a]) && !seam) continue;  // a wall, not a face between blocks
+      const double face = sim.scene().domain.min[a] + dx * block_start(k, l.cells[a], l.blocks[a]);
+      if (std::abs(centre[a] - face) < r) return true;
+    }
+  return false;
+}
+
+// The couplings' counts over the ranks are one rank's, and so is the fluid mass (an exact sum);
+// the covered and refilled masses are double sums over the ranks, equal to rounding.
+void expect_same_coupling_totals(const RunResult& r) {
+  const FluidBodyTotals& a = r.serial_fluid_bodies;
+  const FluidBodyTotals& b = r.fluid_bodies;
+  EXPECT_EQ(a.links, b.links);
+  EXPECT_EQ(a.solid_nodes, b.solid_nodes);
+  EXPECT_EQ(a.covered, b.covered);
+  EXPECT_EQ(a.uncovered, b.uncovered);
+  EXPECT_EQ(a.refill_bounce, b.refill_bounce);
+  EXPECT_EQ(a.refill_equilibrium, b.refill_equilibrium);
+  EXPECT_GT(b.covered, 0u);  // the bodies moved through the lattice
+  EXPECT_EQ(a.fluid_mass_start, b.fluid_mass_start);
+  EXPECT_EQ(a.fluid_mass_end, b.fluid_mass_end);
+  EXPECT_NEAR(a.mass_exchanged, b.mass_exchanged, 1e-12 * a.fluid_mass_start);
+  const coupling::SoluteBodyStats& s = r.serial_solute_bodies;
+  const coupling::SoluteBodyStats& t = r.solute_bodies;
+  EXPECT_EQ(s.inside_inside, t.inside_inside);
+  EXPECT_EQ(s.outside_inside, t.outside_inside);
+  EXPECT_EQ(s.removed_at_start, t.removed_at_start);
+  EXPECT_EQ(s.bisection_iterations, t.bisection_iterations);
+  EXPECT_GT(t.outside_inside, 0u);  // the solute met the bodies
 }
 
 TEST(Distributed, RunsOnSeveralRanks) {
@@ -247,6 +335,46 @@ TEST(Distributed, StepsBeyondTheNextBlockEqualOneRank) {
   if (n >= 4) {
     EXPECT_GT(r.distributed.all_to_all, 0);
   }
+}
+
+// Bodies in the fluid, with solute (tests/mpi/coupled.json): the sphere starts on the block
+// faces (x on 2 ranks, x and z on 4), shape A across the periodic seam of y. Three halo layers
+// exchanged before every step; the force on a body is summed exactly over the ranks' links.
+TEST(Distributed, CoupledBodiesAcrossBlockFacesEqualOneRank) {
+  const int n = world_communicator().size();
+  const Scene scene = test_scene({}, {}, kCoupledScene);
+  const Distribution d = make_distribution(scene, world_communicator());
+  EXPECT_EQ(d.layout.layers, kCoupledHaloLayers);
+  EXPECT_TRUE(d.exchange_every_step);
+  const Simulation probe(scene);
+  EXPECT_TRUE(crosses_a_block_face(probe, d.layout, 0)) << "the test's premise";
+  const RunResult r = expect_equal_runs(
+      {}, 120, 20, n == 2 ? std::array<int, 3>{2, 1, 1} : std::array<int, 3>{2, 1, 2}, {},
+      kCoupledScene);
+  expect_same_coupling_totals(r);
+  EXPECT_GT(r.distributed.migrated, 0.0);
+}
+
+// The periodic axis y split (16 nodes: in two, the coupled halo needs 6 per block; z too on 4
+// ranks): shape A's image across the seam on the other rank.
+TEST(Distributed, CoupledSplitAlongPeriodicYEqualsOneRank) {
+  const int n = world_communicator().size();
+  const std::array<int, 3> blocks = {1, 2, n / 2};
+  const RunResult r = expect_equal_runs({"numerics.blocks=[1, 2, " + std::to_string(n / 2) + "]"},
+                                        100, 25, blocks, {}, kCoupledScene);
+  expect_same_coupling_totals(r);
+}
+
+// Single precision with the Smagorinsky term, split along x (rows of another length: the
+// kernels must round alike in their vector and remainder loops), and the paper's velocity-
+// interpolated bounce-back (it reads the moments of the second fluid node, in the halo).
+TEST(Distributed, CoupledFloatSmagorinskyAndIbbEqualOneRank) {
+  const int n = world_communicator().size();
+  const RunResult r = expect_equal_runs(
+      {"numerics.precision=\"float\"", "numerics.smagorinsky=0.1", "numerics.bounce_back=\"ibb\"",
+       "numerics.blocks=[" + std::to_string(n) + ", 1, 1]"},
+      100, 25, {n, 1, 1}, {}, kCoupledScene);
+  expect_same_coupling_totals(r);
 }
 
 }  // namespace

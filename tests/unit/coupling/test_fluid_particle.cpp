@@ -6,7 +6,7 @@
 //     a moving and turning body of shape A crossing a periodic face; and the map matches f >= 1 at
 //     node centres;
 //   - a node inside two touching bodies stays solid when one of them moves away;
-//   - forces are bit-identical between two runs at the same thread count;
+//   - forces are bit-identical on one and two threads (an exact sum over the links);
 //   - the classification of many bodies, apart and in close pairs, is the same on 1 and 2
 //     threads;
 //   - links carried over where nothing changed nearby equal the full visit of every solid node;
@@ -155,34 +155,32 @@ TEST(FluidParticle, NodeInsideTwoBodiesStaysSolidWhenOneLeaves) {
   }
 }
 
-// A body moving through the fluid, twice with the same thread count: the same forces.
-TEST(FluidParticle, ForcesAreDeterministicForAThreadCount) {
-  const std::vector<Metaball> shapes = shape_a(4.0);
+// A large body moving through the fluid on one and on two threads: the same forces, bit for
+// bit. Its links are more than the lattice's serial threshold (detail::kSerialLinks = 8192), so
+// two threads split them between chunks; the force is an exact sum (ExactSum), whatever the
+// chunks -- the property that also makes a distributed run's bodies those of one rank.
+TEST(FluidParticle, ForcesAreTheSameBitsOnAnyThreadCount) {
+  const std::vector<Metaball> shapes = shape_a(16.0);
   std::vector<Vec3> force[2], torque[2];
   for (int run = 0; run < 2; ++run) {
-    const ScopedThreadCount threads(2);
-    auto fluid = lbm::LbmSolver::create(box({32, 32, 32}));
+    const ScopedThreadCount threads(run + 1);
+    auto fluid = lbm::LbmSolver::create(box({48, 48, 48}));
     FluidParticleCoupling cp(shapes, *fluid, FluidParticleParams{});
     BodyKinematics kin;
-    add_body(kin, Vec3(12.0, 16.0, 16.0), Eigen::Quaterniond::Identity(),
+    add_body(kin, Vec3(24.0, 24.0, 24.0), Eigen::Quaterniond::Identity(),
              shapes[0].bounding_centre(), true);
-    add_body(kin, Vec3(22.0, 15.0, 17.0), Eigen::Quaterniond::Identity(),
-             shapes[0].bounding_centre(), true);
-    for (int step = 0; step < 20; ++step) {
+    for (int step = 0; step < 12; ++step) {
       cp.update(kin);
+      EXPECT_GT(cp.stats().links, 8192u);
       fluid->step();
       cp.forces(force[run], torque[run]);
-      for (std::size_t b = 0; b < 2; ++b) {
-        kin.centre[b] += kin.velocity[b];
-        kin.pose[b].position += kin.velocity[b];
-      }
+      kin.centre[0] += kin.velocity[0];
+      kin.pose[0].position += kin.velocity[0];
     }
     EXPECT_GT(force[run][0].norm(), 0.0);
   }
-  for (std::size_t b = 0; b < 2; ++b) {
-    EXPECT_EQ(force[0][b], force[1][b]);
-    EXPECT_EQ(torque[0][b], torque[1][b]);
-  }
+  EXPECT_EQ(force[0][0], force[1][0]);
+  EXPECT_EQ(torque[0][0], torque[1][0]);
 }
 
 // Many moving, turning bodies, some far apart and some in close pairs (whose swept boxes
