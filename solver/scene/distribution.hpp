@@ -1,20 +1,23 @@
 #pragma once
 // A scene on several ranks (DESIGN.md, "Beyond one machine"; `mpirun -np N rwmi run SCENE`):
-// the lattice is split into a Cartesian grid of blocks, one per rank, each with two halo layers
-// on the sides it shares with another block (solver/common/block_decomposition.hpp). A rank
-// owns:
+// the lattice is split into a Cartesian grid of blocks, one per rank, each with halo layers on
+// the sides it shares with another block (solver/common/block_decomposition.hpp): two, or three
+// with bodies in the fluid. A rank owns:
 //   - its block of the lattice Boltzmann fluid, a lattice of the block's nodes with its halos
 //     whose shared sides are faces of kind kBlock (no links); the halos are refreshed before
-//     every AA pair of steps (LbmSolver::set_population_exchange), so the interior evolves bit
-//     for bit as on one rank;
+//     every AA pair of steps, or before every step with bodies in the fluid (their refill reads
+//     the halo) (LbmSolver::set_population_exchange), so the interior evolves bit for bit as on
+//     one rank;
 //   - the solute particles in its block's cells. Each is moved as on one rank (its random
 //     numbers are keyed by its id and the step; the trilinear stencil is the whole grid's,
 //     shifted into the block), then handed to the rank of its new cell with its id.
+// The bodies are replicated: every rank moves every body, maps it onto its own lattice
+// (lattice_window) and counts the links of its own nodes; the forces are exact sums over the
+// ranks (LbmSolver::reduce_link_momentum), so every rank's DEM moves every body to the same bits.
 // A cloud-in-cell binning's deposits beyond a block are summed onto their owners
 // (HaloExchange::accumulate); a subsampled solute cloud is chosen among all ranks' particles.
-// Snapshots are rendered on rank 0 from the gathered step (gathered_step.hpp). What is not
-// distributed yet is refused with an InputError naming the key: bodies (the DEM and both
-// couplings) and the section 3.2 / 4 observers.
+// Snapshots and the section 3.2 / 4 observers run on rank 0 from the gathered step
+// (gathered_step.hpp).
 #include <array>
 #include <memory>
 
