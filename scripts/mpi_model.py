@@ -15,7 +15,7 @@ as a block's fluid and solute."""
 import math
 cells=(880,880,1320); periodic=(True,True,False)
 tf=17e-9; ts=25e-9; alpha=2e-6; beta=1e9
-DEM_BODY_S=50e-6  # per body per lattice step, 100 sub-steps (scripts/mpi_bodies.sh: 0.49-0.52 us per sub-step)
+DEM_BODY_S=50e-6  # per body per lattice step, 100 sub-steps (scripts/mpi_bodies.sh: 0.48-0.53 us per sub-step in two runs)
 N=cells[0]*cells[1]*cells[2]; M=1e9
 def surf(p):
     s=0
