@@ -36,6 +36,18 @@ struct ExactSum {
   }
   // The sum, rounded once to the nearest double.
   double value() const;
+  // As integers (hi, lo, unbounded), for an exact sum over ranks (Communicator::sum).
+  static constexpr int kWords = 3;
+  void write_words(std::int64_t* words) const {
+    words[0] = hi;
+    words[1] = lo;
+    words[2] = unbounded;
+  }
+  void read_words(const std::int64_t* words) {
+    hi = words[0];
+    lo = words[1];
+    unbounded = words[2];
+  }
 };
 
 }  // namespace rwmi

@@ -140,18 +140,17 @@ std::uint64_t FluidParticleCoupling::classify_box(std::size_t b, const BodyKinem
   // A window (a distributed run's block) holds part of the box, or none of it: the box's y and
   // z indices that are in the window, and none when an axis has none (a body elsewhere costs a
   // few index tests).
-  std::array<std::vector<int>, 3> inside;
+  std::array<std::vector<std::pair<int, int>>, 3> inside;  // (global, window) indices
   for (int a = 1; a < 3; ++a) {
     for (int g = range[a].first; g <= range[a].second; ++g)
-      if (window_index(a, g) >= 0) inside[a].push_back(g);
+      if (const int w = window_index(a, g); w >= 0) inside[a].emplace_back(g, w);
     if (inside[a].empty()) return 0;
   }
   std::uint64_t evaluations = 0;
   const index_t nx = cells_[0], ny = cells_[1];
   const double r2 = bb.outer * bb.outer;
-  for (const int k : inside[2])
-    for (const int j : inside[1]) {
-      const int jw = window_index(1, j), kw = window_index(2, k);
+  for (const auto& [k, kw] : inside[2])
+    for (const auto& [j, jw] : inside[1]) {
       const double y = params_.origin.y() + dx_ * (j + 0.5),
                    z = params_.origin.z() + dx_ * (k + 0.5);
       // The hull of the spheres' chords along this row, in node indices.
@@ -450,9 +449,12 @@ void FluidParticleCoupling::build_links(std::size_t b, const BodyKinematics& now
       const Vec3 xw = xs - (1.0 - l.q) * dx_ * Vec3(lbm::kE[d][0], lbm::kE[d][1], lbm::kE[d][2]);
       l.wall_velocity = to_lattice_velocity_ * now.point_velocity(b, xw);
       l.arm = (xw - now.centre[b]) / dx_;
-      l.counted = owned(l.node);  // a halo node's momentum is its owner's
-      // Checked and completed by the lattice now, while the record is in cache.
-      if (!kept && !fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
+      if (!kept) {
+        l.counted = owned(l.node);  // a halo node's momentum is its owner's (a kept link's node
+                                    // did not change)
+        // Checked and completed by the lattice now, while the record is in cache.
+        if (!fluid_.prepare_particle_link(l)) links_prepared_[b] = 0;
+      }
       links.push_back(l);
     };
     const bool unchanged = reuse == LinkReuse::kMarked       ? !near_change_[s]

@@ -92,9 +92,8 @@ void LatticeSolver<T>::restore_state(StateReader& in) {
   }
   moment_nodes_.clear();
   if (reads_moments) index_moment_nodes();
-  group_momentum_.assign(groups, Vec3::Zero());
-  group_torque_.assign(groups, Vec3::Zero());
   particle_exact_.assign(groups, {});
+  particle_momentum_from_exact();  // zero
   state_changed();
 }
 

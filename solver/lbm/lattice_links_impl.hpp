@@ -238,9 +238,8 @@ void LatticeSolver<T>::finish_commit(bool reads_moments) {
   const index_t groups = static_cast<index_t>(particle_links_.size());
   moment_nodes_.clear();
   if (reads_moments) index_moment_nodes();
-  group_momentum_.assign(groups, Vec3::Zero());
-  group_torque_.assign(groups, Vec3::Zero());
   particle_exact_.assign(groups, {});
+  particle_momentum_from_exact();  // zero
 }
 
 template <class T>

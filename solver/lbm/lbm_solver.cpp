@@ -40,18 +40,15 @@ void LbmSolver::particle_momentum_from_exact() {
 
 void LbmSolver::reduce_link_momentum(
     const std::function<void(std::int64_t*, int)>& sum_over_ranks) {
-  std::vector<std::int64_t> parts;
-  parts.reserve(particle_exact_.size() * 18);
+  constexpr std::size_t kWords = ExactSum::kWords;
+  std::vector<std::int64_t> words(particle_exact_.size() * 6 * kWords);
+  std::int64_t* w = words.data();
   for (const auto& group : particle_exact_)
-    for (const ExactSum& s : group) parts.insert(parts.end(), {s.hi, s.lo, s.unbounded});
-  sum_over_ranks(parts.data(), static_cast<int>(parts.size()));
-  std::size_t k = 0;
+    for (const ExactSum& s : group) s.write_words(w), w += kWords;
+  sum_over_ranks(words.data(), static_cast<int>(words.size()));
+  w = words.data();
   for (auto& group : particle_exact_)
-    for (ExactSum& s : group) {
-      s.hi = parts[k++];
-      s.lo = parts[k++];
-      s.unbounded = parts[k++];
-    }
+    for (ExactSum& s : group) s.read_words(w), w += kWords;
   particle_momentum_from_exact();
 }
 

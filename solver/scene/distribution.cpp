@@ -161,7 +161,6 @@ Distribution make_distribution(const Scene& scene, Communicator& comm) {
   d.whole = whole_node_grid(scene);
   const int ranks = comm.size();
   const int layers = halo_layers_for(scene);
-  d.exchange_every_step = layers == kCoupledHaloLayers;
   const std::array<int, 3> cells = d.whole.n;
   std::array<int, 3> blocks = scene.numerics.blocks;
   if (blocks[0] == 0) {
@@ -395,16 +394,21 @@ double sum_over_ranks(double value, Communicator& comm) {
   return value;
 }
 
+void sum_counts_over_ranks(std::initializer_list<std::uint64_t*> counts, Communicator& comm) {
+  std::vector<std::int64_t> v;
+  for (const std::uint64_t* c : counts) v.push_back(static_cast<std::int64_t>(*c));
+  comm.sum(v.data(), static_cast<int>(v.size()));
+  std::size_t k = 0;
+  for (std::uint64_t* c : counts) *c = static_cast<std::uint64_t>(v[k++]);
+}
+
 coupling::SoluteBodyStats summed_solute_body_stats(const coupling::SoluteBodyStats& mine,
                                                    Communicator& comm) {
   coupling::SoluteBodyStats s = mine;
-  std::uint64_t* counts[] = {
-      &s.inside_inside,    &s.inside_outside,   &s.outside_inside, &s.returned_to_start,
-      &s.removed_at_start, &s.refill_fallbacks, &s.left,           &s.bisection_iterations};
-  double v[8];
-  for (int k = 0; k < 8; ++k) v[k] = static_cast<double>(*counts[k]);
-  comm.sum(v, 8);
-  for (int k = 0; k < 8; ++k) *counts[k] = static_cast<std::uint64_t>(v[k]);
+  sum_counts_over_ranks(
+      {&s.inside_inside, &s.inside_outside, &s.outside_inside, &s.returned_to_start,
+       &s.removed_at_start, &s.refill_fallbacks, &s.left, &s.bisection_iterations},
+      comm);
   double longest = s.bisection_max;
   comm.max(&longest, 1);
   s.bisection_max = static_cast<int>(longest);

@@ -19,6 +19,7 @@
 // Snapshots and the section 3.2 / 4 observers run on rank 0 from the gathered step
 // (gathered_step.hpp).
 #include <array>
+#include <initializer_list>
 #include <memory>
 
 #include "solver/common/block_decomposition.hpp"
@@ -50,7 +51,7 @@ struct Distribution {
   NodeGrid whole;  // the whole lattice's node grid
   // Bodies in the lattice Boltzmann fluid: kCoupledHaloLayers layers, exchanged before every
   // step (else kHaloLayers before every AA pair).
-  bool exchange_every_step = false;
+  bool exchange_every_step() const { return layout.layers == kCoupledHaloLayers; }
 };
 
 // The decomposition of `scene` over comm.size() ranks (numerics.blocks, or chosen).
@@ -131,6 +132,8 @@ std::vector<std::int64_t> select_subsample_over_ranks(const SoluteParticles& par
 // The ledger of the whole run: every count summed over the ranks (in rank order).
 SoluteLedger summed_ledger(const SoluteLedger& mine, Communicator& comm);
 double sum_over_ranks(double value, Communicator& comm);
+// Each count replaced by its sum over the ranks (exact: as 64-bit integers).
+void sum_counts_over_ranks(std::initializer_list<std::uint64_t*> counts, Communicator& comm);
 // The solute-body counts of the whole run: summed over the ranks, the longest bisection the
 // longest of all.
 coupling::SoluteBodyStats summed_solute_body_stats(const coupling::SoluteBodyStats& mine,

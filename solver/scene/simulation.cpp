@@ -82,8 +82,8 @@ void Simulation::set_up_halo_exchange() {
     distribution_stats_.halo_bytes += static_cast<double>(halo_->bytes_sent());
     ++distribution_stats_.halo_exchanges;
   };
-  e.every_step = distribution_->exchange_every_step;
-  if (halo_->overlappable() && scene_.numerics.overlap_halo && !e.every_step) {
+  e.every_step = distribution_->exchange_every_step();  // never overlapped (the solver's rule)
+  if (halo_->overlappable() && scene_.numerics.overlap_halo) {
     e.start = [this, timed](const SoaField& f) { timed([&] { halo_->start(f); }); };
     e.progress = [this] { halo_->progress(); };
     e.finish = [this, timed](const SoaField& f) {
@@ -137,23 +137,13 @@ coupling::MappingStats Simulation::mapping_stats_over_ranks(
     const coupling::MappingStats& mine) const {
   if (!distribution_) return mine;
   coupling::MappingStats s = mine;
-  double v[] = {static_cast<double>(s.covered),
-                static_cast<double>(s.uncovered),
-                static_cast<double>(s.refill_bounce),
-                static_cast<double>(s.refill_equilibrium),
-                static_cast<double>(s.links),
-                static_cast<double>(s.solid_nodes),
-                s.mass_covered,
-                s.mass_refilled};
-  distribution_->comm->sum(v, 8);
-  s.covered = static_cast<std::uint64_t>(v[0]);
-  s.uncovered = static_cast<std::uint64_t>(v[1]);
-  s.refill_bounce = static_cast<std::uint64_t>(v[2]);
-  s.refill_equilibrium = static_cast<std::uint64_t>(v[3]);
-  s.links = static_cast<std::uint64_t>(v[4]);
-  s.solid_nodes = static_cast<std::uint64_t>(v[5]);
-  s.mass_covered = v[6];
-  s.mass_refilled = v[7];
+  sum_counts_over_ranks(
+      {&s.covered, &s.uncovered, &s.refill_bounce, &s.refill_equilibrium, &s.links, &s.solid_nodes},
+      *distribution_->comm);
+  double masses[] = {s.mass_covered, s.mass_refilled};
+  distribution_->comm->sum(masses, 2);
+  s.mass_covered = masses[0];
+  s.mass_refilled = masses[1];
   return s;
 }
 
@@ -161,12 +151,11 @@ coupling::MappingStats Simulation::mapping_stats_over_ranks(
 double Simulation::fluid_mass_over_ranks() const {
   lbm::FluidMass m = fluid_bodies_->fluid_mass_parts();
   if (distribution_) {
-    std::int64_t parts[] = {m.nodes, m.deviation.hi, m.deviation.lo, m.deviation.unbounded};
-    distribution_->comm->sum(parts, 4);
-    m.nodes = parts[0];
-    m.deviation.hi = parts[1];
-    m.deviation.lo = parts[2];
-    m.deviation.unbounded = parts[3];
+    std::int64_t words[1 + ExactSum::kWords] = {m.nodes};
+    m.deviation.write_words(words + 1);
+    distribution_->comm->sum(words, 1 + ExactSum::kWords);
+    m.nodes = words[0];
+    m.deviation.read_words(words + 1);
   }
   return m.value();
 }

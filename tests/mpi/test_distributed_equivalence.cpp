@@ -345,7 +345,7 @@ TEST(Distributed, CoupledBodiesAcrossBlockFacesEqualOneRank) {
   const Scene scene = test_scene({}, {}, kCoupledScene);
   const Distribution d = make_distribution(scene, world_communicator());
   EXPECT_EQ(d.layout.layers, kCoupledHaloLayers);
-  EXPECT_TRUE(d.exchange_every_step);
+  EXPECT_TRUE(d.exchange_every_step());
   const Simulation probe(scene);
   EXPECT_TRUE(crosses_a_block_face(probe, d.layout, 0)) << "the test's premise";
   const RunResult r = expect_equal_runs(
